@@ -1,0 +1,54 @@
+#pragma once
+// Named, range-checked parameters of a strategy. A strategy declares its parameters once
+// (name, unit, range, default); the cell's configuration may change the defaults and a
+// task request may override them. Anything unknown, non-finite or out of range is rejected
+// with a message naming the parameter and what is allowed.
+
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cell::control {
+
+class ParameterError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+struct ParameterSpec {
+  std::string name;
+  std::string unit;   ///< e.g. "m/s", "N", "-"
+  double lo;
+  double hi;
+  double fallback;    ///< default; NaN with `optional` = "not given"
+  bool optional = false;
+  std::string help;
+};
+
+using ParameterSpecs = std::vector<ParameterSpec>;
+using NamedValues = std::vector<std::pair<std::string, double>>;
+
+/// The resolved values of one strategy for one task.
+class Parameters {
+ public:
+  /// Defaults from `specs`, then `defaults` (from configuration), then `request`.
+  /// @param context names the source in messages, e.g. "task 3 (guarded)"
+  /// @throw ParameterError
+  static Parameters resolve(const ParameterSpecs& specs, const NamedValues& defaults,
+                            const NamedValues& request, const std::string& context);
+  /// Validates a set of defaults only (for configuration loading). @throw ParameterError
+  static void check(const ParameterSpecs& specs, const NamedValues& values, const std::string& context);
+
+  double get(const std::string& name) const;  ///< @throw std::out_of_range for a bug
+  bool given(const std::string& name) const;  ///< false for an optional one left unset
+
+ private:
+  std::map<std::string, double> values_;
+};
+
+constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
+
+}  // namespace cell::control

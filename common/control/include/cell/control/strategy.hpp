@@ -1,0 +1,76 @@
+#pragma once
+// The seam between force-control strategies and the services that run them.
+//
+// A strategy is plain C++ (no DDS): cell-force feeds it each wrench sample with the
+// robot's latest state and sends what it returns to the robot; cell-eval runs the same
+// code in one process against the simulator.
+//
+// Lifecycle: made by `make_strategy` (parameters validated; throws) -> `start()` once
+// with the first measurement -> `step()` once per wrench sample until it returns an
+// outcome other than `running`. `step()` must not allocate or block except when it
+// ends the task (to write the reason).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "cell/control/parameters.hpp"
+#include "cell/kinematics/scara.hpp"
+
+namespace cell::control {
+
+/// What a strategy sees each cycle. Frames: robot base frame, SI units.
+struct Measurement {
+  double time = 0.0;                         ///< [s] since the task started
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< [N] environment on the tool
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();  ///< [N*m] about the sensor origin
+  uint64_t wrench_seq = 0;
+  Pose pose = Pose::Zero();                  ///< measured tool pose (x, y, z, theta)
+  Pose target = Pose::Zero();                ///< pose the robot's servo is commanding
+};
+
+enum class Outcome { running, succeeded, failed };
+
+enum class CommandKind { twist, pose, stop };
+
+struct Command {
+  CommandKind kind = CommandKind::stop;
+  Eigen::Vector4d twist = Eigen::Vector4d::Zero();  ///< (vx, vy, vz [m/s], wz [rad/s])
+  Pose pose = Pose::Zero();
+  double linear_speed = 0.0;   ///< pose commands: [m/s], 0 = the servo's default
+  double angular_speed = 0.0;  ///< pose commands: [rad/s], 0 = the servo's default
+
+  static Command stop() { return Command{}; }
+  static Command velocity(const Eigen::Vector4d& v) {
+    Command c;
+    c.kind = CommandKind::twist;
+    c.twist = v;
+    return c;
+  }
+};
+
+struct StepResult {
+  Outcome outcome = Outcome::running;
+  Command command;
+  std::string reason;  ///< set when the outcome is not `running`
+};
+
+class Strategy {
+ public:
+  virtual ~Strategy() = default;
+  virtual const char* name() const = 0;
+  virtual void start(const Measurement& m) = 0;
+  virtual StepResult step(const Measurement& m) = 0;
+};
+
+/// Names accepted by make_strategy.
+const std::vector<std::string>& strategy_names();
+/// The parameters of a strategy (for validation of configuration and for help text).
+/// @throw ParameterError for an unknown name
+const ParameterSpecs& strategy_parameters(const std::string& name);
+/// @throw ParameterError naming an unknown strategy or a bad parameter
+std::unique_ptr<Strategy> make_strategy(const std::string& name, const NamedValues& defaults,
+                                        const NamedValues& request, const std::string& context);
+
+}  // namespace cell::control

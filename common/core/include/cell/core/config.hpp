@@ -1,0 +1,83 @@
+#pragma once
+// Validated access to the cell's YAML configuration.
+//
+// Every read names the file and the dotted field path, so a rejection reads like
+//   cell.yaml: motion.command_timeout: expected a number in [0.001, 1], got 5
+// A section that has been read completely is closed with `finish()`, which rejects any
+// key that was not read (a misspelt key is an error, not a silent default).
+
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <memory>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cell {
+
+/// Thrown for any invalid configuration; what() names file, field and what is allowed.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class ConfigNode {
+ public:
+  /// Loads a YAML file. @throw ConfigError if it cannot be read or parsed.
+  static ConfigNode load_file(const std::string& path);
+  /// Parses YAML text; `origin` names it in messages. @throw ConfigError
+  static ConfigNode parse(const std::string& text, const std::string& origin);
+
+  bool has(const std::string& key) const;
+  /// A required mapping child. @throw ConfigError if missing or not a mapping.
+  ConfigNode section(const std::string& key) const;
+  /// The keys of this mapping, in file order.
+  std::vector<std::string> keys() const;
+
+  /// A required number within [lo, hi]. @throw ConfigError
+  double number(const std::string& key, double lo, double hi) const;
+  /// An optional number within [lo, hi]; `fallback` when absent.
+  double number_or(const std::string& key, double fallback, double lo, double hi) const;
+  /// A required integer within [lo, hi]. @throw ConfigError
+  long integer(const std::string& key, long lo, long hi) const;
+  long integer_or(const std::string& key, long fallback, long lo, long hi) const;
+  bool boolean(const std::string& key) const;
+  bool boolean_or(const std::string& key, bool fallback) const;
+  /// A required string, one of `allowed` unless `allowed` is empty. @throw ConfigError
+  std::string text(const std::string& key, const std::vector<std::string>& allowed = {}) const;
+  std::string text_or(const std::string& key, const std::string& fallback,
+                      const std::vector<std::string>& allowed = {}) const;
+  /// A sequence of exactly N numbers, each within [lo, hi]. @throw ConfigError
+  template <std::size_t N>
+  std::array<double, N> numbers(const std::string& key, double lo, double hi) const {
+    std::array<double, N> out{};
+    auto values = number_list(key, N, lo, hi);
+    for (std::size_t i = 0; i < N; ++i) out[i] = values[i];
+    return out;
+  }
+  std::vector<double> number_list(const std::string& key, std::size_t size, double lo,
+                                  double hi) const;
+
+  /// Rejects keys of this mapping that were never read. @throw ConfigError
+  void finish() const;
+
+  /// "file: a.b.c" for messages about this node or one of its keys.
+  std::string where(const std::string& key = "") const;
+  const std::string& file() const { return *file_; }
+  /// Throws a ConfigError about `key` of this node with `message`.
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+
+ private:
+  ConfigNode(YAML::Node node, std::shared_ptr<std::string> file, std::string path);
+  YAML::Node child(const std::string& key) const;  // marks key as read; null if absent
+  double to_number(const YAML::Node& n, const std::string& key) const;
+
+  YAML::Node node_;
+  std::shared_ptr<std::string> file_;
+  std::string path_;
+  std::shared_ptr<std::set<std::string>> read_keys_;
+};
+
+}  // namespace cell

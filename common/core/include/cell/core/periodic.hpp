@@ -1,0 +1,48 @@
+#pragma once
+// Fixed-rate loop timing: sleeps to absolute deadlines on CLOCK_MONOTONIC, so the period
+// does not drift with the work done in each cycle. Never allocates after construction.
+
+#include <cstdint>
+#include <ctime>
+#include <string>
+
+namespace cell {
+
+/// CLOCK_REALTIME now [ns]: the stamp carried by samples (comparable across hosts).
+int64_t realtime_ns();
+/// CLOCK_MONOTONIC now [ns]: for deadlines and intervals within one host.
+int64_t monotonic_ns();
+
+class PeriodicTimer {
+ public:
+  /// @param period_ns loop period [ns], > 0
+  explicit PeriodicTimer(int64_t period_ns);
+  /// Sleeps until the next deadline. If the loop is late by more than a whole period,
+  /// the schedule is reset to now (cycles are skipped, not bunched) and counted.
+  void wait();
+  int64_t period_ns() const { return period_ns_; }
+  /// Lateness of the latest wake-up with respect to its deadline [ns].
+  int64_t last_lateness_ns() const { return last_lateness_ns_; }
+  uint64_t cycles() const { return cycles_; }
+  uint64_t overruns() const { return overruns_; }
+
+ private:
+  int64_t period_ns_;
+  timespec next_{};
+  int64_t last_lateness_ns_ = 0;
+  uint64_t cycles_ = 0;
+  uint64_t overruns_ = 0;
+};
+
+/// Real-time options of a service loop (all off by default).
+struct RealtimeOptions {
+  int fifo_priority = 0;   ///< SCHED_FIFO priority 1..99, 0 = keep the default scheduler
+  bool lock_memory = false;///< mlockall(MCL_CURRENT | MCL_FUTURE)
+  int cpu = -1;            ///< pin the calling thread to this CPU, -1 = any
+};
+
+/// Applies the options to the calling thread/process. Returns an empty string on
+/// success or a message naming what failed (the caller decides whether that is fatal).
+std::string apply_realtime(const RealtimeOptions& options);
+
+}  // namespace cell

@@ -1,0 +1,40 @@
+#pragma once
+// What every service process does the same way: stop on SIGTERM/SIGINT, tell systemd
+// when it is ready and that its loop is alive, and read its common command line.
+
+#include <atomic>
+#include <string>
+
+namespace cell {
+
+/// Installs SIGTERM/SIGINT/SIGHUP handlers that only set the stop flag.
+void install_stop_handlers();
+/// True once a stop signal arrived.
+bool stop_requested();
+/// Sets the stop flag from inside the process (e.g. a fatal error in a thread).
+void request_stop();
+
+/// sd_notify("READY=1") when run by systemd (no-op otherwise).
+void notify_ready(const std::string& status);
+/// Pings the systemd watchdog if enabled; cheap, rate-limited to half WatchdogSec.
+/// Call from the service's own loop so that a hung loop stops the pings.
+void notify_watchdog();
+void notify_status(const std::string& status);
+void notify_stopping();
+
+/// Command line shared by the services:
+///   --config FILE   the cell's YAML (default: $CELL_CONFIG)
+///   --domain N      DDS domain id (default: $CELL_DOMAIN or 0)
+///   --profiles FILE DDS XML profiles (default: $FASTDDS_DEFAULT_PROFILES_FILE)
+struct ServiceArgs {
+  std::string config_path;
+  int domain = 0;
+  std::string profiles_path;
+  std::string extra_error;  // set if an unknown flag was given
+};
+
+/// Parses the common flags; anything unknown is an error (returned in extra_error).
+/// @param usage text printed by --help
+ServiceArgs parse_service_args(int argc, char** argv, const std::string& usage);
+
+}  // namespace cell

@@ -1,0 +1,207 @@
+#include "cell/core/config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace cell {
+namespace {
+
+std::string show(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing";
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  return "a mapping";
+}
+
+std::string range_text(double lo, double hi) {
+  std::ostringstream s;
+  s << "[" << lo << ", " << hi << "]";
+  return s.str();
+}
+
+}  // namespace
+
+ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<std::string> file, std::string path)
+    : node_(std::move(node)),
+      file_(std::move(file)),
+      path_(std::move(path)),
+      read_keys_(std::make_shared<std::set<std::string>>()) {}
+
+ConfigNode ConfigNode::load_file(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot read the file");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw ConfigError(path + ": expected a mapping at the top level");
+  return ConfigNode(root, std::make_shared<std::string>(path), "");
+}
+
+ConfigNode ConfigNode::parse(const std::string& text, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw ConfigError(origin + ": expected a mapping at the top level");
+  return ConfigNode(root, std::make_shared<std::string>(origin), "");
+}
+
+std::string ConfigNode::where(const std::string& key) const {
+  std::string field = path_;
+  if (!key.empty()) field = field.empty() ? key : field + "." + key;
+  return *file_ + ": " + (field.empty() ? "(top level)" : field);
+}
+
+void ConfigNode::fail(const std::string& key, const std::string& message) const {
+  throw ConfigError(where(key) + ": " + message);
+}
+
+YAML::Node ConfigNode::child(const std::string& key) const {
+  read_keys_->insert(key);
+  return node_[key];
+}
+
+bool ConfigNode::has(const std::string& key) const {
+  return node_[key].IsDefined() && !node_[key].IsNull();
+}
+
+ConfigNode ConfigNode::section(const std::string& key) const {
+  YAML::Node n = child(key);
+  if (!n.IsDefined() || n.IsNull()) fail(key, "missing section");
+  if (!n.IsMap()) fail(key, "expected a mapping, got " + show(n));
+  return ConfigNode(n, file_, path_.empty() ? key : path_ + "." + key);
+}
+
+std::vector<std::string> ConfigNode::keys() const {
+  std::vector<std::string> out;
+  for (auto it = node_.begin(); it != node_.end(); ++it) out.push_back(it->first.as<std::string>());
+  return out;
+}
+
+double ConfigNode::to_number(const YAML::Node& n, const std::string& key) const {
+  if (!n.IsScalar()) fail(key, "expected a number, got " + show(n));
+  double v = 0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(key, "expected a number, got " + show(n));
+  }
+  if (!std::isfinite(v)) fail(key, "expected a finite number, got " + show(n));
+  return v;
+}
+
+double ConfigNode::number(const std::string& key, double lo, double hi) const {
+  YAML::Node n = child(key);
+  if (!n.IsDefined() || n.IsNull()) fail(key, "missing; expected a number in " + range_text(lo, hi));
+  double v = to_number(n, key);
+  if (v < lo || v > hi) fail(key, "expected a number in " + range_text(lo, hi) + ", got " + show(n));
+  return v;
+}
+
+double ConfigNode::number_or(const std::string& key, double fallback, double lo, double hi) const {
+  if (!has(key)) {
+    read_keys_->insert(key);
+    return fallback;
+  }
+  return number(key, lo, hi);
+}
+
+long ConfigNode::integer(const std::string& key, long lo, long hi) const {
+  YAML::Node n = child(key);
+  std::string allowed = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (!n.IsDefined() || n.IsNull()) fail(key, "missing; expected " + allowed);
+  long v = 0;
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+    v = n.as<long>();
+  } catch (const YAML::Exception&) {
+    fail(key, "expected " + allowed + ", got " + show(n));
+  }
+  if (v < lo || v > hi) fail(key, "expected " + allowed + ", got " + show(n));
+  return v;
+}
+
+long ConfigNode::integer_or(const std::string& key, long fallback, long lo, long hi) const {
+  if (!has(key)) {
+    read_keys_->insert(key);
+    return fallback;
+  }
+  return integer(key, lo, hi);
+}
+
+bool ConfigNode::boolean(const std::string& key) const {
+  YAML::Node n = child(key);
+  if (!n.IsDefined() || n.IsNull()) fail(key, "missing; expected true or false");
+  try {
+    if (n.IsScalar()) return n.as<bool>();
+  } catch (const YAML::Exception&) {
+  }
+  fail(key, "expected true or false, got " + show(n));
+}
+
+bool ConfigNode::boolean_or(const std::string& key, bool fallback) const {
+  if (!has(key)) {
+    read_keys_->insert(key);
+    return fallback;
+  }
+  return boolean(key);
+}
+
+std::string ConfigNode::text(const std::string& key, const std::vector<std::string>& allowed) const {
+  YAML::Node n = child(key);
+  std::string allowed_text;
+  for (const auto& a : allowed) allowed_text += (allowed_text.empty() ? "" : ", ") + a;
+  if (!n.IsDefined() || n.IsNull())
+    fail(key, allowed.empty() ? "missing; expected a string" : "missing; expected one of " + allowed_text);
+  if (!n.IsScalar()) fail(key, "expected a string, got " + show(n));
+  std::string v = n.Scalar();
+  if (!allowed.empty()) {
+    for (const auto& a : allowed)
+      if (a == v) return v;
+    fail(key, "expected one of " + allowed_text + ", got " + show(n));
+  }
+  return v;
+}
+
+std::string ConfigNode::text_or(const std::string& key, const std::string& fallback,
+                                const std::vector<std::string>& allowed) const {
+  if (!has(key)) {
+    read_keys_->insert(key);
+    return fallback;
+  }
+  return text(key, allowed);
+}
+
+std::vector<double> ConfigNode::number_list(const std::string& key, std::size_t size, double lo,
+                                            double hi) const {
+  YAML::Node n = child(key);
+  std::string allowed = "a list of " + std::to_string(size) + " numbers in " + range_text(lo, hi);
+  if (!n.IsDefined() || n.IsNull()) fail(key, "missing; expected " + allowed);
+  if (!n.IsSequence() || n.size() != size) fail(key, "expected " + allowed + ", got " + show(n));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < size; ++i) {
+    std::string item = key + "[" + std::to_string(i) + "]";
+    double v = to_number(n[i], item);
+    if (v < lo || v > hi) fail(item, "expected a number in " + range_text(lo, hi) + ", got " + show(n[i]));
+    out.push_back(v);
+  }
+  return out;
+}
+
+void ConfigNode::finish() const {
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    std::string key = it->first.as<std::string>();
+    if (!read_keys_->count(key)) {
+      std::string known;
+      for (const auto& k : *read_keys_) known += (known.empty() ? "" : ", ") + k;
+      fail(key, "unknown key; allowed here: " + known);
+    }
+  }
+}
+
+}  // namespace cell

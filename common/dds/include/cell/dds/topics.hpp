@@ -1,0 +1,33 @@
+#pragma once
+// The cell's topic names and the QoS profile each is written and read with.
+// Profiles are defined in deploy/dds/profiles.xml:
+//   stream_writer/stream_reader: best effort, keep last, for 1 kHz data (a lost sample is
+//                                superseded 1 ms later; staleness is checked by the stamps)
+//   command_writer/command_reader: same, for motion commands
+//   request_writer/request_reader: reliable, volatile (a restarted cell-force must never
+//                                  replay an old task request)
+//   status_writer/status_reader: reliable, transient local, keep last 1 (late joiners get
+//                                the latest status)
+
+namespace cell::topics {
+inline constexpr const char* kSimRawWrench = "cell/sim/ft_raw";
+inline constexpr const char* kSimJointState = "cell/sim/joint_state";
+inline constexpr const char* kSimJointCommand = "cell/sim/joint_command";
+inline constexpr const char* kWrench = "cell/sensor/wrench";
+inline constexpr const char* kSensorRequest = "cell/sensor/request";
+inline constexpr const char* kRobotState = "cell/robot/state";
+inline constexpr const char* kRobotCommand = "cell/robot/command";
+inline constexpr const char* kTaskRequest = "cell/task/request";
+inline constexpr const char* kTaskStatus = "cell/task/status";
+}  // namespace cell::topics
+
+namespace cell::qos {
+inline constexpr const char* kStreamWriter = "stream_writer";
+inline constexpr const char* kStreamReader = "stream_reader";
+inline constexpr const char* kCommandWriter = "command_writer";
+inline constexpr const char* kCommandReader = "command_reader";
+inline constexpr const char* kRequestWriter = "request_writer";
+inline constexpr const char* kRequestReader = "request_reader";
+inline constexpr const char* kStatusWriter = "status_writer";
+inline constexpr const char* kStatusReader = "status_reader";
+}  // namespace cell::qos

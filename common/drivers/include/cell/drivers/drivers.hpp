@@ -1,0 +1,71 @@
+#pragma once
+// Device interfaces of the cell and the factory that builds a driver from configuration
+// (`driver: sim | ...`). Control code only sees these interfaces, never which driver
+// is behind them.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "cell/core/config.hpp"
+#include "cell/kinematics/scara.hpp"
+#include "cell/sensing/wrench_pipeline.hpp"
+
+namespace cell::dds {
+class Participant;
+}
+
+namespace cell::drivers {
+
+/// A raw reading as the device delivered it.
+struct RawSample {
+  uint64_t seq = 0;          ///< the device's own counter
+  int64_t stamp_ns = 0;      ///< CLOCK_REALTIME at measurement (device clock if it has one)
+  sensing::Reading reading;  ///< sensor frame, untared
+};
+
+/// A 6-axis force/torque sensor.
+/// Lifecycle: constructed = connected and streaming (throws if it cannot be) ->
+/// read() from one thread -> destroyed = streaming stopped, resources released.
+class ForceSensorDriver {
+ public:
+  virtual ~ForceSensorDriver() = default;
+  virtual std::string description() const = 0;
+  /// Blocks until the next reading, at most `timeout`. False on timeout (no reading).
+  /// Real-time safe: no allocation.
+  virtual bool read(RawSample& out, std::chrono::nanoseconds timeout) = 0;
+};
+
+struct ArmState {
+  uint64_t seq = 0;
+  int64_t stamp_ns = 0;
+  Joints q = Joints::Zero();
+  Joints qd = Joints::Zero();
+};
+
+/// The arm's joint servo: takes joint set-points, reports joint state.
+/// Lifecycle: constructed = connected (throws if it cannot be) -> read_state()/write()
+/// from the servo thread -> destroyed = connection closed (the arm's own controller holds
+/// its last set-point or brakes, as the hardware does).
+class ArmDriver {
+ public:
+  virtual ~ArmDriver() = default;
+  virtual std::string description() const = 0;
+  /// Non-blocking: true with the newest state received since the last call.
+  virtual bool read_state(ArmState& out) = 0;
+  /// Sends one set-point. False if it could not be sent.
+  virtual bool write_setpoint(const Joints& q, const Joints& qd) = 0;
+};
+
+/// What a driver may need from the service that owns it.
+struct DriverContext {
+  dds::Participant* participant = nullptr;  ///< for simulated devices reached over DDS
+};
+
+/// Builds the sensor driver named by `section.driver`. @throw ConfigError, std::runtime_error
+std::unique_ptr<ForceSensorDriver> make_force_sensor(const ConfigNode& section, const DriverContext& ctx);
+/// Builds the arm driver named by `section.driver`. @throw ConfigError, std::runtime_error
+std::unique_ptr<ArmDriver> make_arm(const ConfigNode& section, const DriverContext& ctx);
+
+}  // namespace cell::drivers

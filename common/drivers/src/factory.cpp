@@ -1,0 +1,20 @@
+#include <stdexcept>
+
+#include "cell/drivers/drivers.hpp"
+#include "sim_drivers.hpp"
+
+namespace cell::drivers {
+
+std::unique_ptr<ForceSensorDriver> make_force_sensor(const ConfigNode& section, const DriverContext& ctx) {
+  const std::string driver = section.text("driver", {"sim"});
+  if (!ctx.participant) throw std::runtime_error("the sim force sensor driver needs a DDS participant");
+  return std::make_unique<SimForceSensor>(*ctx.participant);
+}
+
+std::unique_ptr<ArmDriver> make_arm(const ConfigNode& section, const DriverContext& ctx) {
+  const std::string driver = section.text("driver", {"sim"});
+  if (!ctx.participant) throw std::runtime_error("the sim arm driver needs a DDS participant");
+  return std::make_unique<SimArm>(*ctx.participant);
+}
+
+}  // namespace cell::drivers

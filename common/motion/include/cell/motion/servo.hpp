@@ -1,0 +1,130 @@
+#pragma once
+// The Cartesian servo of cell-motion, DDS-free: turns tool twist or pose commands into
+// joint set-points at a fixed rate, within the arm's joint position and speed limits and
+// the cell's workspace.
+//
+// Modes (as RobotState.mode):
+//   hold    - no command yet: holds the position measured at the first joint state.
+//   twist   - integrates the latest twist command every cycle.
+//   pose    - moves toward the latest pose target at bounded speed.
+//   stopped - a fault or a stop command: holds the position measured when it stopped
+//             (so the servo does not keep pushing); `faults`/`reason` say why. The next
+//             valid command resumes motion and clears the faults.
+//   fault   - no joint state from the arm within `state_timeout`: no set-point is sent.
+// Commands must be streamed: in twist or pose mode, no command for `command_timeout` stops.
+// A command that is not finite, has an unknown kind or a negative speed is rejected and
+// stops the robot.
+
+#include <cstdint>
+#include <string>
+
+#include "cell/core/config.hpp"
+#include "cell/kinematics/scara.hpp"
+
+namespace cell::motion {
+
+enum class Mode { hold, twist, pose, stopped, fault };
+const char* to_string(Mode m);
+
+// Fault bits, the same values as the IDL's FAULT_* constants.
+enum Fault : uint32_t {
+  kFaultCommandTimeout = 1,
+  kFaultInvalidCommand = 2,
+  kFaultWorkspace = 4,
+  kFaultJointLimit = 8,
+  kFaultDriverStale = 16,
+  kFaultStopRequested = 32,
+};
+
+struct Workspace {
+  double r_min = 0.15, r_max = 0.79;   ///< [m] radial distance of the TCP from the first axis
+  double x_min = -0.8, x_max = 0.8;    ///< [m]
+  double y_min = -0.8, y_max = 0.8;    ///< [m]
+  double z_min = -0.2, z_max = 0.3;    ///< [m] TCP height
+  bool contains(const Pose& p) const;
+  /// Which bound `p` violates, for messages; empty if inside.
+  std::string violation(const Pose& p) const;
+};
+
+struct ServoConfig {
+  double period = 0.001;            ///< [s] servo period
+  double command_timeout = 0.02;    ///< [s] no command for this long stops the robot
+  double state_timeout = 0.02;      ///< [s] no joint state for this long is a driver fault
+  double max_linear_speed = 0.25;   ///< [m/s] TCP speed limit
+  double max_angular_speed = 3.0;   ///< [rad/s] tool rotation speed limit
+  double pose_linear_speed = 0.05;  ///< [m/s] default speed toward a pose target
+  double pose_angular_speed = 0.5;  ///< [rad/s]
+  Workspace workspace;
+};
+
+/// Reads `section` (keys rate_hz, command_timeout, state_timeout, max_linear_speed,
+/// max_angular_speed, pose_linear_speed, pose_angular_speed, workspace{...}). @throw ConfigError
+ServoConfig servo_config_from_config(const ConfigNode& section);
+
+enum class CommandKind { twist, pose, stop };
+
+struct ServoCommand {
+  CommandKind kind = CommandKind::stop;
+  int raw_kind = 0;                 ///< the kind as received, for validation messages
+  Eigen::Vector4d twist = Eigen::Vector4d::Zero();
+  Pose pose = Pose::Zero();
+  double linear_speed = 0.0;        ///< 0 = default
+  double angular_speed = 0.0;
+  uint64_t seq = 0;
+  uint64_t answers_wrench_seq = 0;
+};
+
+struct SetPoint {
+  bool valid = false;  ///< false: send nothing (fault mode)
+  Joints q = Joints::Zero();
+  Joints qd = Joints::Zero();
+};
+
+class Servo {
+ public:
+  Servo(const ScaraKinematics& kinematics, const ServoConfig& config);
+
+  /// Latest measured joint state. Non-finite states are ignored (and count as missing).
+  void on_joint_state(const Joints& q, const Joints& qd, int64_t now_ns);
+  /// Returns true if accepted; false if rejected (robot stopped, reason set).
+  bool on_command(const ServoCommand& c, int64_t now_ns);
+  /// One servo cycle: the set-point to send now. Never allocates except when a fault
+  /// message is written.
+  SetPoint cycle(int64_t now_ns);
+
+  Mode mode() const { return mode_; }
+  uint32_t faults() const { return faults_; }
+  const std::string& reason() const { return reason_; }
+  const Pose& target() const { return target_; }
+  Pose measured_pose() const { return kin_.forward(q_meas_); }
+  Eigen::Vector4d measured_twist() const { return kin_.tool_velocity(q_meas_, qd_meas_); }
+  const Joints& measured_joints() const { return q_meas_; }
+  const Joints& measured_joint_velocity() const { return qd_meas_; }
+  uint64_t last_command_seq() const { return last_seq_; }
+  uint64_t answered_wrench_seq() const { return answered_wrench_seq_; }
+  /// True if the latest cycle applied a command it had not applied before (the service
+  /// stamps that moment for end-to-end latency).
+  bool applied_new_command() const { return applied_new_; }
+
+ private:
+  void stop(uint32_t fault, const std::string& why);
+  bool step_target(const Pose& next);
+
+  ScaraKinematics kin_;
+  ServoConfig config_;
+  Mode mode_ = Mode::fault;
+  uint32_t faults_ = kFaultDriverStale;
+  std::string reason_ = "no joint state from the arm yet";
+  bool have_state_ = false;
+  int64_t state_ns_ = 0;
+  Joints q_meas_ = Joints::Zero(), qd_meas_ = Joints::Zero();
+  Joints q_set_ = Joints::Zero(), q_set_prev_ = Joints::Zero();
+  Pose target_ = Pose::Zero();
+  ServoCommand command_;
+  bool command_pending_ = false;  ///< accepted but not applied by a cycle yet
+  int64_t command_ns_ = 0;
+  uint64_t last_seq_ = 0, answered_wrench_seq_ = 0;
+  bool applied_new_ = false;
+};
+
+}  // namespace cell::motion

@@ -1,0 +1,73 @@
+#include "cell/sensing/wrench_pipeline.hpp"
+
+#include <cmath>
+
+namespace cell::sensing {
+
+PipelineConfig pipeline_config_from_config(const ConfigNode& s) {
+  PipelineConfig c;
+  c.sensor_yaw = s.number("sensor_yaw_deg", -180.0, 180.0) * M_PI / 180.0;
+  c.tare_samples = static_cast<int>(s.integer_or("tare_samples", 200, 1, 100000));
+  c.cutoff_hz = s.number_or("cutoff_hz", 100.0, 0.0, 5000.0);
+  const double rate = s.number("rate_hz", 1.0, 20000.0);
+  c.sample_period = 1.0 / rate;
+  if (c.cutoff_hz >= rate / 2.0) s.fail("cutoff_hz", "must be below half of rate_hz (" + std::to_string(rate / 2) + " Hz)");
+  c.force_range = s.number_or("force_range", 660.0, 1.0, 1e5);
+  c.torque_range = s.number_or("torque_range", 60.0, 0.01, 1e4);
+  return c;
+}
+
+WrenchPipeline::WrenchPipeline(const PipelineConfig& c) : config_(c) {
+  set_sensor_yaw(c.sensor_yaw);
+  if (c.cutoff_hz > 0.0) {
+    const double rc = 1.0 / (2.0 * M_PI * c.cutoff_hz);
+    alpha_ = c.sample_period / (rc + c.sample_period);
+  }
+}
+
+void WrenchPipeline::set_sensor_yaw(double yaw) {
+  config_.sensor_yaw = yaw;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  rotation_ << c, -s, 0, s, c, 0, 0, 0, 1;
+}
+
+void WrenchPipeline::request_tare() {
+  tare_count_ = 0;
+  sum_ = Reading{};
+}
+
+Processed WrenchPipeline::process(const Reading& raw) {
+  Processed out;
+  if (!raw.force.allFinite() || !raw.torque.allFinite()) {
+    out.valid = false;
+    out.tared = tared();
+    return out;
+  }
+  out.saturated = (raw.force.cwiseAbs().maxCoeff() > config_.force_range) ||
+                  (raw.torque.cwiseAbs().maxCoeff() > config_.torque_range);
+  if (tare_count_ >= 0) {
+    sum_.force += raw.force;
+    sum_.torque += raw.torque;
+    if (++tare_count_ >= config_.tare_samples) {
+      bias_.force = sum_.force / tare_count_;
+      bias_.torque = sum_.torque / tare_count_;
+      tare_count_ = -1;
+      filter_primed_ = false;
+    }
+  }
+  Reading base;
+  base.force = rotation_ * (raw.force - bias_.force);
+  base.torque = rotation_ * (raw.torque - bias_.torque);
+  if (!filter_primed_) {
+    filtered_ = base;
+    filter_primed_ = true;
+  } else {
+    filtered_.force += alpha_ * (base.force - filtered_.force);
+    filtered_.torque += alpha_ * (base.torque - filtered_.torque);
+  }
+  out.wrench = filtered_;
+  out.tared = tared();
+  return out;
+}
+
+}  // namespace cell::sensing

@@ -1,0 +1,22 @@
+# One executable per service, thin: configuration, driver/strategy from a factory,
+# translation between IDL and domain types, the loop.
+function(cell_service name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE cell::warnings)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+
+cell_service(cell-sensor cell-sensor/main.cpp)
+target_link_libraries(cell-sensor PRIVATE cell::drivers cell::sensing cell::dds)
+
+cell_service(cell-motion cell-motion/main.cpp)
+target_link_libraries(cell-motion PRIVATE cell::drivers cell::motion cell::dds)
+
+cell_service(cell-force cell-force/main.cpp)
+target_link_libraries(cell-force PRIVATE cell::control cell::dds)
+
+cell_service(cell-sim cell-sim/main.cpp)
+target_link_libraries(cell-sim PRIVATE cell::sim cell::dds)
+
+cell_service(cellctl cellctl/main.cpp)
+target_link_libraries(cellctl PRIVATE cell::control cell::dds)

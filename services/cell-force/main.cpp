@@ -1,0 +1,300 @@
+// cell-force: runs force-control tasks on request. Each wrench sample from cell-sensor,
+// with the robot's latest state, goes through the task's strategy; the command it returns
+// goes to cell-motion, answering that wrench's sequence number. Publishes the task status.
+//
+// Safety: a task fails and the robot is stopped when the wrench or the robot state is not
+// fresh, when the sensor flags a sample, when the robot reports a fault, or when a force
+// limit is exceeded.
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <optional>
+
+#include "cell/control/strategy.hpp"
+#include "cell/control/task_supervisor.hpp"
+#include "cell/core/config.hpp"
+#include "cell/core/log.hpp"
+#include "cell/core/periodic.hpp"
+#include "cell/core/process.hpp"
+#include "cell/dds/participant.hpp"
+#include "cell/dds/topics.hpp"
+#include "cellPubSubTypes.h"
+
+using namespace cell;
+
+namespace {
+
+const char* kUsage =
+    "cell-force: force-control tasks of the cell\n"
+    "usage: cell-force --config FILE [--domain N] [--profiles FILE]\n"
+    "reads the 'force' section of the cell configuration";
+
+struct ForceConfig {
+  double wrench_timeout = 0.01;  // [s]
+  double state_timeout = 0.02;   // [s]
+  control::SafetyLimits limits;
+  std::map<std::string, control::NamedValues> defaults;  // per strategy
+};
+
+ForceConfig force_config_from(const ConfigNode& s) {
+  ForceConfig c;
+  c.wrench_timeout = s.number("wrench_timeout", 1e-3, 1.0);
+  c.state_timeout = s.number("state_timeout", 1e-3, 1.0);
+  ConfigNode limits = s.section("limits");
+  c.limits.force_limit = limits.number("force", 1.0, 5000.0);
+  c.limits.torque_limit = limits.number("torque", 0.01, 500.0);
+  c.limits.timeout = limits.number("task_timeout", 0.1, 3600.0);
+  limits.finish();
+  if (s.has("strategies")) {
+    ConfigNode strategies = s.section("strategies");
+    for (const auto& name : strategies.keys()) {
+      const control::ParameterSpecs* specs = nullptr;
+      try {
+        specs = &control::strategy_parameters(name);
+      } catch (const control::ParameterError& e) {
+        strategies.fail(name, e.what());
+      }
+      ConfigNode one = strategies.section(name);
+      control::NamedValues values;
+      for (const auto& key : one.keys()) {
+        const control::ParameterSpec* spec = nullptr;
+        std::string allowed;
+        for (const auto& candidate : *specs) {
+          if (candidate.name == key) spec = &candidate;
+          allowed += (allowed.empty() ? "" : ", ") + candidate.name;
+        }
+        if (!spec) one.fail(key, "unknown parameter of " + name + "; allowed: " + allowed);
+        values.emplace_back(key, one.number(key, spec->lo, spec->hi));
+      }
+      c.defaults[name] = values;
+    }
+  }
+  return c;
+}
+
+class ForceService {
+ public:
+  ForceService(const ForceConfig& config, cell::dds::Participant& p)
+      : config_(config),
+        wrenches_(p, topics::kWrench, qos::kStreamReader),
+        states_(p, topics::kRobotState, qos::kStreamReader),
+        requests_(p, topics::kTaskRequest, qos::kRequestReader),
+        commands_(p, topics::kRobotCommand, qos::kCommandWriter),
+        status_writer_(p, topics::kTaskStatus, qos::kStatusWriter) {
+    status_.state(msg::TASK_IDLE);
+    publish_status();
+  }
+
+  void spin() {
+    while (!stop_requested()) {
+      notify_watchdog();
+      const bool got_wrench = wrenches_.wait(std::chrono::milliseconds(5)) && wrenches_.take_latest(wrench_) > 0;
+      const int64_t now = monotonic_ns();
+      if (got_wrench) wrench_rx_ns_ = now;
+      if (states_.take_latest(state_) > 0) state_rx_ns_ = now;
+      while (requests_.take(request_)) handle_request(now);
+      if (supervisor_) {
+        if (got_wrench) control_cycle(now);
+        else check_freshness(now);
+      }
+      if (supervisor_ && now - status_ns_ > 100000000) publish_status();
+    }
+    if (supervisor_) finish(msg::TASK_ABORTED, "cell-force is stopping; robot stopped");
+  }
+
+ private:
+  bool wrench_fresh(int64_t now) const {
+    return wrench_rx_ns_ != 0 && double(now - wrench_rx_ns_) * 1e-9 <= config_.wrench_timeout;
+  }
+  bool state_fresh(int64_t now) const {
+    return state_rx_ns_ != 0 && double(now - state_rx_ns_) * 1e-9 <= config_.state_timeout;
+  }
+
+  void reject(const msg::TaskRequest& r, const std::string& why) {
+    log_warn("task " + std::to_string(r.task_id()) + " rejected: " + why);
+    msg::TaskStatus s;
+    s.task_id(r.task_id());
+    s.strategy(r.strategy().to_string().substr(0, 31));
+    s.state(msg::TASK_REJECTED);
+    s.reason(why.substr(0, 255));
+    s.header().seq(++status_seq_);
+    s.header().stamp_ns(realtime_ns());
+    status_writer_.write(s);
+    if (supervisor_) publish_status();  // keep the running task's status the latest one
+  }
+
+  void handle_request(int64_t now) {
+    const msg::TaskRequest& r = request_;
+    if (r.action() == msg::TASK_ABORT) {
+      if (supervisor_ && (r.task_id() == 0 || r.task_id() == status_.task_id()))
+        finish(msg::TASK_ABORTED, "aborted on request; robot stopped");
+      return;
+    }
+    if (r.action() != msg::TASK_START) return reject(r, "unknown action (allowed: TASK_START, TASK_ABORT)");
+    if (r.task_id() == 0) return reject(r, "task_id must be non-zero");
+    if (supervisor_) return reject(r, "busy with task " + std::to_string(status_.task_id()) + "; abort it first");
+    control::NamedValues params;
+    for (const auto& p : r.parameters()) params.emplace_back(std::string(p.name()), p.value());
+    const std::string strategy = r.strategy().to_string();
+    std::unique_ptr<control::Strategy> s;
+    try {
+      auto it = config_.defaults.find(strategy);
+      s = control::make_strategy(strategy, it == config_.defaults.end() ? control::NamedValues{} : it->second,
+                                 params, "task " + std::to_string(r.task_id()) + " (" + strategy + ")");
+    } catch (const control::ParameterError& e) {
+      return reject(r, e.what());
+    }
+    if (!wrench_fresh(now)) return reject(r, "no fresh wrench from cell-sensor; robot not moved");
+    if (wrench_.flags() != 0) return reject(r, "the sensor flags its samples (" + flags_text(wrench_.flags()) + ")");
+    if (!state_fresh(now)) return reject(r, "no fresh state from cell-motion; robot not moved");
+    if (state_.mode() == msg::MODE_FAULT) return reject(r, "robot in fault: " + state_.fault_reason().to_string());
+
+    supervisor_ = std::make_unique<control::TaskSupervisor>(std::move(s), config_.limits);
+    start_stamp_ns_ = wrench_.header().stamp_ns();
+    first_command_seq_ = command_seq_ + 1;
+    status_ = msg::TaskStatus();
+    status_.task_id(r.task_id());
+    status_.strategy(strategy);
+    status_.state(msg::TASK_RUNNING);
+    supervisor_->start(measurement());
+    log_info("task " + std::to_string(r.task_id()) + " started: " + strategy);
+    publish_status();
+  }
+
+  static std::string flags_text(uint32_t f) {
+    std::string t;
+    if (f & msg::WRENCH_STALE) t += "stale ";
+    if (f & msg::WRENCH_SATURATED) t += "saturated ";
+    if (f & msg::WRENCH_UNTARED) t += "untared ";
+    if (!t.empty()) t.pop_back();
+    return t;
+  }
+
+  control::Measurement measurement() const {
+    control::Measurement m;
+    m.time = double(wrench_.header().stamp_ns() - start_stamp_ns_) * 1e-9;
+    for (int i = 0; i < 3; ++i) {
+      m.force(i) = wrench_.force()[i];
+      m.torque(i) = wrench_.torque()[i];
+    }
+    m.wrench_seq = wrench_.header().seq();
+    for (int i = 0; i < 4; ++i) {
+      m.pose(i) = state_.pose()[i];
+      m.target(i) = state_.target()[i];
+    }
+    return m;
+  }
+
+  void check_freshness(int64_t now) {
+    if (!wrench_fresh(now)) finish(msg::TASK_FAILED, "no wrench from cell-sensor within the deadline; robot stopped");
+  }
+
+  void control_cycle(int64_t now) {
+    if (wrench_.flags() != 0)
+      return finish(msg::TASK_FAILED, "sensor sample flagged " + flags_text(wrench_.flags()) + "; robot stopped");
+    if (!state_fresh(now)) return finish(msg::TASK_FAILED, "no robot state from cell-motion within the deadline");
+    constexpr uint32_t kRobotFaults = msg::FAULT_COMMAND_TIMEOUT | msg::FAULT_INVALID_COMMAND |
+                                      msg::FAULT_WORKSPACE | msg::FAULT_JOINT_LIMIT | msg::FAULT_DRIVER_STALE;
+    if (state_.last_command_seq() >= first_command_seq_ && (state_.faults() & kRobotFaults))
+      return finish(msg::TASK_FAILED, "robot stopped: " + state_.fault_reason().to_string());
+    const control::StepResult r = supervisor_->step(measurement());
+    send(r.command);
+    if (r.outcome == control::Outcome::succeeded) finish(msg::TASK_SUCCEEDED, r.reason);
+    else if (r.outcome == control::Outcome::failed) finish(msg::TASK_FAILED, r.reason);
+  }
+
+  void send(const control::Command& c) {
+    command_.header().seq(++command_seq_);
+    command_.header().stamp_ns(realtime_ns());
+    command_.answers_wrench_seq(wrench_.header().seq());
+    command_.kind(c.kind == control::CommandKind::twist  ? msg::COMMAND_TWIST
+                  : c.kind == control::CommandKind::pose ? msg::COMMAND_POSE
+                                                         : msg::COMMAND_STOP);
+    for (int i = 0; i < 4; ++i) {
+      command_.twist()[i] = c.twist(i);
+      command_.pose()[i] = c.pose(i);
+    }
+    command_.speed_limit()[0] = c.linear_speed;
+    command_.speed_limit()[1] = c.angular_speed;
+    commands_.write(command_);
+  }
+
+  void finish(msg::TaskState state, const std::string& reason) {
+    // Stop first, then report. Sent more than once: the command topic is best effort.
+    for (int i = 0; i < 3; ++i) send(control::Command::stop());
+    status_.state(state);
+    status_.reason(reason.substr(0, 255));
+    publish_status();
+    log_info("task " + std::to_string(status_.task_id()) + " " +
+             (state == msg::TASK_SUCCEEDED ? "succeeded" : state == msg::TASK_ABORTED ? "aborted" : "failed") + ": " +
+             reason);
+    supervisor_.reset();
+  }
+
+  void publish_status() {
+    status_.header().seq(++status_seq_);
+    status_.header().stamp_ns(realtime_ns());
+    if (supervisor_) {
+      status_.elapsed(double(wrench_.header().stamp_ns() - start_stamp_ns_) * 1e-9);
+      for (int i = 0; i < 3; ++i) status_.peak_force()[i] = supervisor_->peak_force()(i);
+    }
+    for (int i = 0; i < 4; ++i) status_.final_pose()[i] = state_.pose()[i];
+    status_writer_.write(status_);
+    status_ns_ = monotonic_ns();
+  }
+
+  ForceConfig config_;
+  cell::dds::Reader<msg::WrenchPubSubType> wrenches_;
+  cell::dds::Reader<msg::RobotStatePubSubType> states_;
+  cell::dds::Reader<msg::TaskRequestPubSubType> requests_;
+  cell::dds::Writer<msg::MotionCommandPubSubType> commands_;
+  cell::dds::Writer<msg::TaskStatusPubSubType> status_writer_;
+  msg::Wrench wrench_;
+  msg::RobotState state_;
+  msg::TaskRequest request_;
+  msg::MotionCommand command_;
+  msg::TaskStatus status_;
+  std::unique_ptr<control::TaskSupervisor> supervisor_;
+  int64_t wrench_rx_ns_ = 0, state_rx_ns_ = 0, status_ns_ = 0, start_stamp_ns_ = 0;
+  uint64_t command_seq_ = 0, first_command_seq_ = 0, status_seq_ = 0;
+};
+
+int run(const ServiceArgs& args) {
+  ConfigNode root = ConfigNode::load_file(args.config_path);
+  ConfigNode section = root.section("force");
+  const ForceConfig config = force_config_from(section);
+  section.finish();
+  cell::dds::Participant participant(args.domain, "cell-force", args.profiles_path);
+  ForceService service(config, participant);
+  log_info("ready; strategies: move, guarded, active-compliance");
+  notify_ready("idle");
+  service.spin();
+  notify_stopping();
+  log_info("stopping");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  log_set_component("cell-force");
+  install_stop_handlers();
+  ServiceArgs args = parse_service_args(argc, argv, kUsage);
+  if (!args.extra_error.empty()) {
+    log_error(args.extra_error);
+    return 2;
+  }
+  try {
+    return run(args);
+  } catch (const ConfigError& e) {
+    log_error(std::string("configuration: ") + e.what());
+    return 2;
+  } catch (const control::ParameterError& e) {
+    log_error(std::string("configuration: ") + e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    log_error(e.what());
+    return 1;
+  }
+}

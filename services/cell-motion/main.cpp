@@ -1,0 +1,142 @@
+// cell-motion: the SCARA's Cartesian servo. Takes twist or pose commands from
+// cell/robot/command, runs the fixed-rate servo (inverse kinematics, joint and workspace
+// limits, command timeout) and sends joint set-points through the configured arm driver.
+// Publishes cell/robot/state every cycle.
+
+#include <cstdio>
+#include <exception>
+
+#include "cell/core/config.hpp"
+#include "cell/core/log.hpp"
+#include "cell/core/periodic.hpp"
+#include "cell/core/process.hpp"
+#include "cell/dds/participant.hpp"
+#include "cell/dds/topics.hpp"
+#include "cell/drivers/drivers.hpp"
+#include "cell/motion/servo.hpp"
+#include "cellPubSubTypes.h"
+
+using namespace cell;
+
+namespace {
+
+const char* kUsage =
+    "cell-motion: Cartesian servo of the SCARA\n"
+    "usage: cell-motion --config FILE [--domain N] [--profiles FILE]\n"
+    "reads the 'robot' and 'motion' sections of the cell configuration";
+
+msg::MotionMode to_msg(motion::Mode m) {
+  switch (m) {
+    case motion::Mode::hold: return msg::MODE_HOLD;
+    case motion::Mode::twist: return msg::MODE_TWIST;
+    case motion::Mode::pose: return msg::MODE_POSE;
+    case motion::Mode::stopped: return msg::MODE_STOPPED;
+    case motion::Mode::fault: return msg::MODE_FAULT;
+  }
+  return msg::MODE_FAULT;
+}
+
+motion::ServoCommand from_msg(const msg::MotionCommand& c) {
+  motion::ServoCommand s;
+  s.raw_kind = static_cast<int>(c.kind());
+  s.kind = c.kind() == msg::COMMAND_TWIST  ? motion::CommandKind::twist
+           : c.kind() == msg::COMMAND_POSE ? motion::CommandKind::pose
+                                           : motion::CommandKind::stop;
+  for (int i = 0; i < 4; ++i) {
+    s.twist(i) = c.twist()[i];
+    s.pose(i) = c.pose()[i];
+  }
+  s.linear_speed = c.speed_limit()[0];
+  s.angular_speed = c.speed_limit()[1];
+  s.seq = c.header().seq();
+  s.answers_wrench_seq = c.answers_wrench_seq();
+  return s;
+}
+
+int run(const ServiceArgs& args) {
+  ConfigNode root = ConfigNode::load_file(args.config_path);
+  ConfigNode robot = root.section("robot");
+  ScaraKinematics kinematics(scara_geometry_from_config(robot));
+  robot.finish();
+  ConfigNode section = root.section("motion");
+  const motion::ServoConfig servo_config = motion::servo_config_from_config(section);
+
+  cell::dds::Participant participant(args.domain, "cell-motion", args.profiles_path);
+  drivers::DriverContext ctx{&participant};
+  auto arm = drivers::make_arm(section, ctx);
+  section.finish();
+
+  cell::dds::Reader<msg::MotionCommandPubSubType> commands(participant, topics::kRobotCommand, qos::kCommandReader);
+  cell::dds::Writer<msg::RobotStatePubSubType> state_writer(participant, topics::kRobotState, qos::kStreamWriter);
+
+  motion::Servo servo(kinematics, servo_config);
+  log_info("driver " + arm->description() + ", servo at " + std::to_string(int(1.0 / servo_config.period)) +
+           " Hz, command timeout " + std::to_string(servo_config.command_timeout * 1e3) + " ms");
+  notify_ready("servoing");
+
+  msg::MotionCommand command;
+  msg::RobotState state;
+  drivers::ArmState arm_state;
+  uint64_t seq = 0;
+  std::string last_reason;
+  motion::Mode last_mode = servo.mode();
+  PeriodicTimer timer(static_cast<int64_t>(servo_config.period * 1e9));
+
+  while (!stop_requested()) {
+    timer.wait();
+    notify_watchdog();
+    const int64_t now = monotonic_ns();
+    if (arm->read_state(arm_state)) servo.on_joint_state(arm_state.q, arm_state.qd, now);
+    while (commands.take(command)) servo.on_command(from_msg(command), now);
+    const motion::SetPoint sp = servo.cycle(now);
+    if (sp.valid) arm->write_setpoint(sp.q, sp.qd);
+
+    state.header().seq(++seq);
+    state.header().stamp_ns(realtime_ns());
+    const Pose pose = servo.measured_pose();
+    const Eigen::Vector4d twist = servo.measured_twist();
+    for (int i = 0; i < 4; ++i) {
+      state.joint_position()[i] = servo.measured_joints()(i);
+      state.joint_velocity()[i] = servo.measured_joint_velocity()(i);
+      state.pose()[i] = pose(i);
+      state.twist()[i] = twist(i);
+      state.target()[i] = servo.target()(i);
+    }
+    state.mode(to_msg(servo.mode()));
+    state.faults(servo.faults());
+    if (servo.reason() != last_reason || servo.mode() != last_mode) {
+      if (!servo.reason().empty() && servo.reason() != last_reason) log_warn(servo.reason());
+      last_reason = servo.reason();
+      last_mode = servo.mode();
+      state.fault_reason(last_reason.substr(0, 127));
+    }
+    state.last_command_seq(servo.last_command_seq());
+    state.answered_wrench_seq(servo.answered_wrench_seq());
+    if (servo.applied_new_command()) state.command_applied_ns(realtime_ns());
+    state_writer.write(state);
+  }
+  notify_stopping();
+  log_info("stopping (the arm holds its last set-point)");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  log_set_component("cell-motion");
+  install_stop_handlers();
+  ServiceArgs args = parse_service_args(argc, argv, kUsage);
+  if (!args.extra_error.empty()) {
+    log_error(args.extra_error);
+    return 2;
+  }
+  try {
+    return run(args);
+  } catch (const ConfigError& e) {
+    log_error(std::string("configuration: ") + e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    log_error(e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,112 @@
+// cell-sim: the MuJoCo simulation of the whole cell, standing in for the hardware. It
+// speaks what the hardware would: it takes joint set-points (cell/sim/joint_command) and
+// publishes the joint state (cell/sim/joint_state) and the raw force/torque reading in
+// the sensor frame (cell/sim/ft_raw), one tick per period, paced to the wall clock.
+// Like a real arm controller it holds its last set-point when no new one arrives.
+
+#include <exception>
+#include <filesystem>
+
+#include "cell/core/config.hpp"
+#include "cell/core/log.hpp"
+#include "cell/core/periodic.hpp"
+#include "cell/core/process.hpp"
+#include "cell/dds/participant.hpp"
+#include "cell/dds/topics.hpp"
+#include "cell/sim/cell_sim.hpp"
+#include "cellPubSubTypes.h"
+
+using namespace cell;
+
+namespace {
+
+const char* kUsage =
+    "cell-sim: MuJoCo simulation of the assembly cell\n"
+    "usage: cell-sim --config FILE [--domain N] [--profiles FILE]\n"
+    "reads the 'sim' section of the cell configuration";
+
+int run(const ServiceArgs& args) {
+  ConfigNode root = ConfigNode::load_file(args.config_path);
+  ConfigNode section = root.section("sim");
+  const std::string base_dir = std::filesystem::path(args.config_path).parent_path().string();
+  const sim::SimConfig config = sim::sim_config_from_config(section, base_dir);
+  section.finish();
+
+  auto model = std::make_shared<const sim::SceneModel>(config.scene_path);
+  sim::CellSim cell(model, config);
+  cell.reset(config.initial_joints);
+
+  cell::dds::Participant participant(args.domain, "cell-sim", args.profiles_path);
+  cell::dds::Writer<msg::RawWrenchPubSubType> raw_writer(participant, topics::kSimRawWrench, qos::kStreamWriter);
+  cell::dds::Writer<msg::JointStatePubSubType> joint_writer(participant, topics::kSimJointState, qos::kStreamWriter);
+  cell::dds::Reader<msg::JointCommandPubSubType> joint_commands(participant, topics::kSimJointCommand, qos::kStreamReader);
+
+  log_info("scene " + config.scene_path + ", tick " + std::to_string(config.tick_period * 1e3) + " ms");
+  notify_ready("simulating");
+
+  msg::JointCommand command;
+  msg::JointState joints;
+  msg::RawWrench raw;
+  uint64_t seq = 0;
+  PeriodicTimer timer(static_cast<int64_t>(config.tick_period * 1e9));
+  LogThrottle late_log(std::chrono::seconds(5));
+
+  while (!stop_requested()) {
+    timer.wait();
+    notify_watchdog();
+    if (joint_commands.take_latest(command) > 0) {
+      sim::Vec4 q, qd;
+      for (int i = 0; i < 4; ++i) {
+        q(i) = command.position()[i];
+        qd(i) = command.velocity()[i];
+      }
+      if (q.allFinite() && qd.allFinite()) cell.set_joint_setpoint(q, qd);
+    }
+    cell.tick();
+    const int64_t stamp = realtime_ns();
+    ++seq;
+    const sim::Vec4 q = cell.joint_position(), qd = cell.joint_velocity();
+    joints.header().seq(seq);
+    joints.header().stamp_ns(stamp);
+    for (int i = 0; i < 4; ++i) {
+      joints.position()[i] = q(i);
+      joints.velocity()[i] = qd(i);
+    }
+    joint_writer.write(joints);
+    const sim::RawReading r = cell.read_sensor();
+    raw.header().seq(seq);
+    raw.header().stamp_ns(stamp);
+    for (int i = 0; i < 3; ++i) {
+      raw.force()[i] = r.force(i);
+      raw.torque()[i] = r.torque(i);
+    }
+    raw_writer.write(raw);
+    if (timer.last_lateness_ns() > 1000000 && late_log.allow())
+      log_warn("tick late by " + std::to_string(timer.last_lateness_ns() / 1000) + " us (" +
+               std::to_string(timer.overruns()) + " overruns so far)");
+  }
+  notify_stopping();
+  log_info("stopping");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  log_set_component("cell-sim");
+  install_stop_handlers();
+  ServiceArgs args = parse_service_args(argc, argv, kUsage);
+  if (!args.extra_error.empty()) {
+    log_error(args.extra_error);
+    return 2;
+  }
+  try {
+    return run(args);
+  } catch (const ConfigError& e) {
+    log_error(std::string("configuration: ") + e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    log_error(e.what());
+    return 1;
+  }
+}

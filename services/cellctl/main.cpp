@@ -1,0 +1,296 @@
+// cellctl: the operator's command-line tool for the cell.
+//
+//   cellctl [--domain N] [--profiles FILE] task STRATEGY [NAME=VALUE ...] [--csv FILE]
+//           [--timeout S] [--id N]
+//       starts a task on cell-force, follows its status until it ends, and optionally
+//       records the wrench and the robot pose meanwhile as CSV. Exit code: 0 succeeded,
+//       1 failed or aborted, 3 rejected, 2 usage or communication error.
+//   cellctl [--domain N] tare        re-tares the force sensor
+//   cellctl [--domain N] state       prints the robot's state once
+//   cellctl strategies               lists the strategies and their parameters
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cell/control/strategy.hpp"
+#include "cell/core/periodic.hpp"
+#include "cell/core/process.hpp"
+#include "cell/dds/participant.hpp"
+#include "cell/dds/topics.hpp"
+#include "cellPubSubTypes.h"
+
+using namespace cell;
+
+namespace {
+
+const char* kUsage =
+    "usage: cellctl [--domain N] [--profiles FILE] COMMAND ...\n"
+    "commands:\n"
+    "  task STRATEGY [NAME=VALUE ...] [--csv FILE] [--timeout S] [--id N]\n"
+    "  tare\n"
+    "  state\n"
+    "  strategies\n"
+    "the domain defaults to $CELL_DOMAIN or 0";
+
+struct Options {
+  int domain = 0;
+  std::string profiles;
+  std::string command;
+  std::vector<std::string> rest;
+};
+
+[[noreturn]] void usage_error(const std::string& what) {
+  std::cerr << "cellctl: " << what << "\n" << kUsage << std::endl;
+  std::exit(2);
+}
+
+bool parse_number(const std::string& text, double& out) {
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtod(text.c_str(), &end);
+  return end != text.c_str() && *end == '\0' && errno == 0 && std::isfinite(out);
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  if (const char* d = std::getenv("CELL_DOMAIN")) o.domain = std::atoi(d);
+  int i = 1;
+  for (; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage << std::endl;
+      std::exit(0);
+    } else if (a == "--domain" && i + 1 < argc) {
+      double d;
+      if (!parse_number(argv[++i], d) || d < 0 || d > 232 || d != std::floor(d))
+        usage_error(std::string("--domain: '") + argv[i] + "' is not an integer in [0, 232]");
+      o.domain = int(d);
+    } else if (a == "--profiles" && i + 1 < argc) {
+      o.profiles = argv[++i];
+    } else if (!a.empty() && a[0] == '-') {
+      usage_error("unknown option '" + a + "'");
+    } else {
+      break;
+    }
+  }
+  if (i >= argc) usage_error("no command given");
+  o.command = argv[i++];
+  for (; i < argc; ++i) o.rest.push_back(argv[i]);
+  return o;
+}
+
+const char* state_name(msg::TaskState s) {
+  switch (s) {
+    case msg::TASK_IDLE: return "idle";
+    case msg::TASK_RUNNING: return "running";
+    case msg::TASK_SUCCEEDED: return "succeeded";
+    case msg::TASK_FAILED: return "failed";
+    case msg::TASK_ABORTED: return "aborted";
+    case msg::TASK_REJECTED: return "rejected";
+  }
+  return "?";
+}
+
+template <class W>
+bool wait_matched(W& endpoint, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (endpoint.matched() == 0) {
+    if (std::chrono::steady_clock::now() > until || stop_requested()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+int cmd_task(const Options& o) {
+  if (o.rest.empty()) usage_error("task: no strategy given");
+  msg::TaskRequest request;
+  request.action(msg::TASK_START);
+  request.strategy(o.rest[0]);
+  std::string csv_path;
+  double timeout = 120.0;
+  uint32_t id = static_cast<uint32_t>((realtime_ns() / 1000000) % 2000000000) + 1;
+  for (size_t i = 1; i < o.rest.size(); ++i) {
+    const std::string& a = o.rest[i];
+    double v;
+    if (a == "--csv" && i + 1 < o.rest.size()) {
+      csv_path = o.rest[++i];
+    } else if (a == "--timeout" && i + 1 < o.rest.size()) {
+      if (!parse_number(o.rest[++i], timeout) || timeout <= 0) usage_error("--timeout: expected seconds > 0");
+    } else if (a == "--id" && i + 1 < o.rest.size()) {
+      if (!parse_number(o.rest[++i], v) || v < 1 || v > 4e9 || v != std::floor(v))
+        usage_error("--id: expected an integer in [1, 4e9]");
+      id = static_cast<uint32_t>(v);
+    } else if (auto eq = a.find('='); eq != std::string::npos && eq > 0) {
+      if (!parse_number(a.substr(eq + 1), v)) usage_error("parameter " + a + ": value is not a finite number");
+      if (eq > 63) usage_error("parameter name too long: " + a.substr(0, eq));
+      msg::Parameter p;
+      p.name(a.substr(0, eq));
+      p.value(v);
+      request.parameters().push_back(p);
+    } else {
+      usage_error("task: unexpected argument '" + a + "' (parameters are NAME=VALUE)");
+    }
+  }
+  request.task_id(id);
+
+  std::FILE* csv = nullptr;
+  if (!csv_path.empty()) {
+    csv = std::fopen(csv_path.c_str(), "w");
+    if (!csv) {
+      std::cerr << "cellctl: cannot write " << csv_path << ": " << std::strerror(errno) << std::endl;
+      return 2;
+    }
+    std::fprintf(csv, "t,x,y,z,theta,fx,fy,fz,mx,my,mz,wrench_seq\n");
+  }
+
+  cell::dds::Participant participant(o.domain, "cellctl", o.profiles);
+  cell::dds::Reader<msg::TaskStatusPubSubType> statuses(participant, topics::kTaskStatus, qos::kStatusReader);
+  cell::dds::Reader<msg::WrenchPubSubType> wrenches(participant, topics::kWrench, qos::kStreamReader);
+  cell::dds::Reader<msg::RobotStatePubSubType> states(participant, topics::kRobotState, qos::kStreamReader);
+  cell::dds::Writer<msg::TaskRequestPubSubType> requests(participant, topics::kTaskRequest, qos::kRequestWriter);
+  if (!wait_matched(requests, std::chrono::seconds(10))) {
+    std::cerr << "cellctl: no cell-force on domain " << o.domain << " (nothing reads " << topics::kTaskRequest
+              << ")" << std::endl;
+    return 2;
+  }
+  requests.write(request);
+
+  msg::TaskStatus status;
+  msg::Wrench wrench;
+  msg::RobotState state;
+  bool have_state = false, started = false;
+  int64_t t0 = 0;
+  long rows = 0;
+  const int64_t deadline = monotonic_ns() + static_cast<int64_t>(timeout * 1e9);
+  bool abort_sent = false;
+  while (true) {
+    if (stop_requested() && !abort_sent) {
+      msg::TaskRequest abort;
+      abort.task_id(id);
+      abort.action(msg::TASK_ABORT);
+      requests.write(abort);
+      requests.wait_acknowledged(std::chrono::milliseconds(500));
+      abort_sent = true;
+      std::cerr << "cellctl: interrupted, abort sent" << std::endl;
+    }
+    if (monotonic_ns() > deadline) {
+      std::cerr << "cellctl: no end of task " << id << " within " << timeout << " s" << std::endl;
+      if (csv) std::fclose(csv);
+      return 2;
+    }
+    statuses.wait(std::chrono::milliseconds(2));
+    while (statuses.take(status)) {
+      if (status.task_id() != id) continue;
+      if (!started && status.state() == msg::TASK_RUNNING) {
+        started = true;
+        std::cerr << "task " << id << " (" << status.strategy().to_string() << ") running" << std::endl;
+      }
+      if (status.state() != msg::TASK_RUNNING && status.state() != msg::TASK_IDLE) {
+        if (csv) std::fclose(csv);
+        const auto& p = status.peak_force();
+        std::printf("task %u %s %s: %s\n", id, status.strategy().to_string().c_str(), state_name(status.state()),
+                    status.reason().to_string().c_str());
+        std::printf("elapsed %.3f s, peak |F| (%.1f, %.1f, %.1f) N, final pose (%.2f, %.2f, %.2f) mm %.2f deg\n",
+                    status.elapsed(), p[0], p[1], p[2], status.final_pose()[0] * 1e3, status.final_pose()[1] * 1e3,
+                    status.final_pose()[2] * 1e3, status.final_pose()[3] * 180 / M_PI);
+        std::fflush(stdout);
+        if (status.state() == msg::TASK_SUCCEEDED) return 0;
+        if (status.state() == msg::TASK_REJECTED) return 3;
+        return 1;
+      }
+    }
+    if (states.take_latest(state) > 0) have_state = true;
+    while (wrenches.take(wrench)) {
+      if (!csv || !have_state || !started) continue;
+      if (t0 == 0) t0 = wrench.header().stamp_ns();
+      const auto& f = wrench.force();
+      const auto& m = wrench.torque();
+      const auto& p = state.pose();
+      std::fprintf(csv, "%.4f,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%llu\n",
+                   double(wrench.header().stamp_ns() - t0) * 1e-9, p[0], p[1], p[2], p[3], f[0], f[1], f[2], m[0], m[1],
+                   m[2], static_cast<unsigned long long>(wrench.header().seq()));
+      if (++rows % 100 == 0) std::fflush(csv);  // what was written survives a kill
+    }
+  }
+}
+
+int cmd_tare(const Options& o) {
+  cell::dds::Participant participant(o.domain, "cellctl", o.profiles);
+  cell::dds::Writer<msg::SensorRequestPubSubType> w(participant, topics::kSensorRequest, qos::kRequestWriter);
+  if (!wait_matched(w, std::chrono::seconds(10))) {
+    std::cerr << "cellctl: no cell-sensor on domain " << o.domain << std::endl;
+    return 2;
+  }
+  msg::SensorRequest r;
+  r.request_id(static_cast<uint64_t>(realtime_ns()));
+  r.tare(true);
+  w.write(r);
+  if (!w.wait_acknowledged(std::chrono::seconds(2))) {
+    std::cerr << "cellctl: the tare request was not acknowledged" << std::endl;
+    return 2;
+  }
+  std::cout << "tare requested" << std::endl;
+  return 0;
+}
+
+int cmd_state(const Options& o) {
+  cell::dds::Participant participant(o.domain, "cellctl", o.profiles);
+  cell::dds::Reader<msg::RobotStatePubSubType> states(participant, topics::kRobotState, qos::kStreamReader);
+  msg::RobotState s;
+  const int64_t until = monotonic_ns() + 5000000000LL;
+  while (monotonic_ns() < until) {
+    if (states.wait(std::chrono::milliseconds(100)) && states.take_latest(s) > 0) {
+      static const char* modes[] = {"hold", "twist", "pose", "stopped", "fault"};
+      std::printf("mode %s faults 0x%x%s%s\n", modes[s.mode()], s.faults(), s.fault_reason().size() ? " reason: " : "",
+                  s.fault_reason().to_string().c_str());
+      std::printf("pose x %.3f mm y %.3f mm z %.3f mm theta %.3f deg\n", s.pose()[0] * 1e3, s.pose()[1] * 1e3,
+                  s.pose()[2] * 1e3, s.pose()[3] * 180 / M_PI);
+      std::printf("joints %.4f rad %.4f rad %.4f m %.4f rad\n", s.joint_position()[0], s.joint_position()[1],
+                  s.joint_position()[2], s.joint_position()[3]);
+      return 0;
+    }
+  }
+  std::cerr << "cellctl: no robot state on domain " << o.domain << " within 5 s" << std::endl;
+  return 2;
+}
+
+int cmd_strategies() {
+  for (const auto& name : control::strategy_names()) {
+    std::cout << name << "\n";
+    for (const auto& p : control::strategy_parameters(name)) {
+      std::cout << "  " << p.name << " [" << p.unit << "] in [" << p.lo << ", " << p.hi << "]";
+      if (p.optional) std::cout << ", optional";
+      else if (!std::isnan(p.fallback)) std::cout << ", default " << p.fallback;
+      else std::cout << ", required";
+      std::cout << ": " << p.help << "\n";
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  install_stop_handlers();
+  Options o = parse(argc, argv);
+  try {
+    if (o.command == "task") return cmd_task(o);
+    if (o.command == "tare") return cmd_tare(o);
+    if (o.command == "state") return cmd_state(o);
+    if (o.command == "strategies") return cmd_strategies();
+    usage_error("unknown command '" + o.command + "'");
+  } catch (const std::exception& e) {
+    std::cerr << "cellctl: " << e.what() << std::endl;
+    return 2;
+  }
+}

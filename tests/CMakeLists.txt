@@ -1,0 +1,1 @@
+# test layers are added below
