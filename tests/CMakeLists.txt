@@ -1,1 +1,6 @@
-# test layers are added below
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_subdirectory(unit)
+add_subdirectory(sim)
+add_subdirectory(integration)

@@ -7,6 +7,8 @@
 //       1 failed or aborted, 3 rejected, 2 usage or communication error.
 //   cellctl [--domain N] tare        re-tares the force sensor
 //   cellctl [--domain N] state       prints the robot's state once
+//   cellctl [--domain N] wait-ready [--timeout S]
+//       waits until the robot state and a tared, unflagged wrench are on the wire
 //   cellctl strategies               lists the strategies and their parameters
 
 #include <unistd.h>
@@ -39,6 +41,7 @@ const char* kUsage =
     "  task STRATEGY [NAME=VALUE ...] [--csv FILE] [--timeout S] [--id N]\n"
     "  tare\n"
     "  state\n"
+    "  wait-ready [--timeout S]\n"
     "  strategies\n"
     "the domain defaults to $CELL_DOMAIN or 0";
 
@@ -264,6 +267,39 @@ int cmd_state(const Options& o) {
   return 2;
 }
 
+int cmd_wait_ready(const Options& o) {
+  double timeout = 30.0;
+  if (o.rest.size() == 2 && o.rest[0] == "--timeout") {
+    if (!parse_number(o.rest[1], timeout) || timeout <= 0) usage_error("--timeout: expected seconds > 0");
+  } else if (!o.rest.empty()) {
+    usage_error("wait-ready: expected [--timeout S]");
+  }
+  cell::dds::Participant participant(o.domain, "cellctl", o.profiles);
+  cell::dds::Reader<msg::RobotStatePubSubType> states(participant, topics::kRobotState, qos::kStreamReader);
+  cell::dds::Reader<msg::WrenchPubSubType> wrenches(participant, topics::kWrench, qos::kStreamReader);
+  cell::dds::Reader<msg::TaskStatusPubSubType> statuses(participant, topics::kTaskStatus, qos::kStatusReader);
+  msg::RobotState s;
+  msg::Wrench w;
+  msg::TaskStatus t;
+  bool robot = false, sensor = false, force = false;
+  const int64_t until = monotonic_ns() + static_cast<int64_t>(timeout * 1e9);
+  while (monotonic_ns() < until && !stop_requested()) {
+    if (states.take_latest(s) > 0 && s.mode() != msg::MODE_FAULT) robot = true;
+    if (wrenches.take_latest(w) > 0 && w.flags() == 0) sensor = true;
+    if (statuses.take_latest(t) > 0) force = true;
+    if (robot && sensor && force) {
+      std::cout << "cell ready" << std::endl;
+      return 0;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::cerr << "cellctl: cell not ready on domain " << o.domain << " within " << timeout << " s:"
+            << (robot ? "" : " no robot state (cell-motion, cell-sim);")
+            << (sensor ? "" : " no tared wrench (cell-sensor, cell-sim);")
+            << (force ? "" : " no task status (cell-force);") << std::endl;
+  return 2;
+}
+
 int cmd_strategies() {
   for (const auto& name : control::strategy_names()) {
     std::cout << name << "\n";
@@ -287,6 +323,7 @@ int main(int argc, char** argv) {
     if (o.command == "task") return cmd_task(o);
     if (o.command == "tare") return cmd_tare(o);
     if (o.command == "state") return cmd_state(o);
+    if (o.command == "wait-ready") return cmd_wait_ready(o);
     if (o.command == "strategies") return cmd_strategies();
     usage_error("unknown command '" + o.command + "'");
   } catch (const std::exception& e) {

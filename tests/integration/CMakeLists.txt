@@ -1,0 +1,11 @@
+# Multi-process tests: the real service executables on a private DDS domain.
+add_executable(integration_phase1 test_phase1_processes.cpp)
+target_include_directories(integration_phase1 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(integration_phase1 PRIVATE cell::dds GTest::gtest_main cell::warnings)
+target_compile_definitions(integration_phase1 PRIVATE
+  CELL_SERVICES_DIR="${CMAKE_BINARY_DIR}/services"
+  CELL_CONFIG_FILE="${PROJECT_SOURCE_DIR}/deploy/config/cell-sim.yaml"
+  CELL_TEST_LOG_DIR="${CMAKE_BINARY_DIR}/test-logs")
+add_dependencies(integration_phase1 cell-sim cell-sensor cell-motion cell-force)
+# One test at a time: each starts four 1 kHz processes on a 2-core machine.
+gtest_discover_tests(integration_phase1 PROPERTIES RUN_SERIAL TRUE TIMEOUT 180 LABELS integration)

@@ -1,0 +1,219 @@
+#pragma once
+// Test support: starts the cell's service processes on a private DDS domain (derived from
+// the test's process id), talks to them over DDS, and stops every process it started.
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fcntl.h>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cell/core/periodic.hpp"
+#include "cell/dds/participant.hpp"
+#include "cell/dds/topics.hpp"
+#include "cellPubSubTypes.h"
+
+extern char** environ;
+
+namespace cell::test {
+
+/// A private domain: distinct per test process and per call within it.
+inline int private_domain() {
+  static int counter = 0;
+  return 1 + (static_cast<int>(getpid()) * 7 + counter++) % 200;
+}
+
+class CellProcesses {
+ public:
+  CellProcesses(std::string services_dir, std::string config, std::string log_dir)
+      : services_dir_(std::move(services_dir)), config_(std::move(config)), log_dir_(std::move(log_dir)),
+        domain_(private_domain()) {
+    std::filesystem::create_directories(log_dir_);
+  }
+  ~CellProcesses() { stop_all(); }
+
+  int domain() const { return domain_; }
+
+  void start(const std::string& name) {
+    const std::string exe = services_dir_ + "/" + name;
+    const std::string log = log_dir_ + "/" + name + ".log";
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    std::vector<std::string> env_store;
+    for (char** e = environ; *e; ++e) {
+      std::string v = *e;
+      if (v.rfind("CELL_DOMAIN=", 0) == 0 || v.rfind("CELL_CONFIG=", 0) == 0) continue;
+      env_store.push_back(v);
+    }
+    env_store.push_back("CELL_DOMAIN=" + std::to_string(domain_));
+    env_store.push_back("CELL_CONFIG=" + config_);
+    std::vector<char*> envp;
+    for (auto& v : env_store) envp.push_back(v.data());
+    envp.push_back(nullptr);
+    std::string arg0 = exe;
+    char* argv[] = {arg0.data(), nullptr};
+    pid_t pid = 0;
+    const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv, envp.data());
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) throw std::runtime_error("cannot start " + exe);
+    pids_[name] = pid;
+  }
+
+  void start_all(const std::vector<std::string>& names) {
+    for (const auto& n : names) start(n);
+  }
+
+  /// Sends `sig` and waits for the process. Returns its wait status.
+  int signal_and_wait(const std::string& name, int sig) {
+    auto it = pids_.find(name);
+    if (it == pids_.end()) return -1;
+    kill(it->second, sig);
+    int status = 0;
+    waitpid(it->second, &status, 0);
+    pids_.erase(it);
+    return status;
+  }
+
+  /// True if the process is still running.
+  bool running(const std::string& name) {
+    auto it = pids_.find(name);
+    if (it == pids_.end()) return false;
+    int status = 0;
+    return waitpid(it->second, &status, WNOHANG) == 0;
+  }
+
+  /// SIGTERM everything, SIGKILL what is still there after 5 s.
+  std::map<std::string, int> stop_all() {
+    std::map<std::string, int> codes;
+    for (auto& [name, pid] : pids_) kill(pid, SIGTERM);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    for (auto& [name, pid] : pids_) {
+      int status = 0;
+      while (waitpid(pid, &status, WNOHANG) == 0) {
+        if (std::chrono::steady_clock::now() > until) {
+          kill(pid, SIGKILL);
+          waitpid(pid, &status, 0);
+          break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      codes[name] = status;
+    }
+    pids_.clear();
+    return codes;
+  }
+
+  std::string log_of(const std::string& name) const { return log_dir_ + "/" + name + ".log"; }
+
+ private:
+  std::string services_dir_, config_, log_dir_;
+  int domain_;
+  std::map<std::string, pid_t> pids_;
+};
+
+/// An operator's view of the cell over DDS: task requests and status, robot state, wrench.
+class CellClient {
+ public:
+  explicit CellClient(int domain)
+      : participant_(domain, "cell-test"),
+        requests_(participant_, topics::kTaskRequest, qos::kRequestWriter),
+        statuses_(participant_, topics::kTaskStatus, qos::kStatusReader),
+        states_(participant_, topics::kRobotState, qos::kStreamReader),
+        wrenches_(participant_, topics::kWrench, qos::kStreamReader) {}
+
+  cell::dds::Participant& participant() { return participant_; }
+
+  /// Waits for robot state, an unflagged wrench and cell-force's status.
+  bool wait_ready(std::chrono::seconds timeout) {
+    bool robot = false, sensor = false, force = false;
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    msg::TaskStatus st;
+    while (std::chrono::steady_clock::now() < until) {
+      if (states_.take_latest(state_) > 0 && state_.mode() != msg::MODE_FAULT) robot = true;
+      if (wrenches_.take_latest(wrench_) > 0 && wrench_.flags() == 0) sensor = true;
+      if (statuses_.take_latest(st) > 0) force = true;
+      if (robot && sensor && force && requests_.matched() > 0) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+
+  /// Sends a task request and returns its id.
+  uint32_t start_task(const std::string& strategy, const std::vector<std::pair<std::string, double>>& params) {
+    msg::TaskRequest r;
+    r.task_id(++next_id_);
+    r.action(msg::TASK_START);
+    r.strategy(strategy);
+    for (const auto& [n, v] : params) {
+      msg::Parameter p;
+      p.name(n);
+      p.value(v);
+      r.parameters().push_back(p);
+    }
+    requests_.write(r);
+    return r.task_id();
+  }
+
+  /// Waits for the end of task `id`, calling `on_state` with every robot state meanwhile.
+  template <class F>
+  msg::TaskStatus wait_task(uint32_t id, std::chrono::seconds timeout, F&& on_state) {
+    msg::TaskStatus st;
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < until) {
+      while (states_.take(state_)) on_state(state_);
+      statuses_.wait(std::chrono::milliseconds(2));
+      while (statuses_.take(st)) {
+        if (st.task_id() == id && st.state() != msg::TASK_RUNNING && st.state() != msg::TASK_IDLE) return st;
+      }
+    }
+    st.state(msg::TASK_IDLE);
+    st.reason("test: no end of task within the timeout");
+    return st;
+  }
+  msg::TaskStatus wait_task(uint32_t id, std::chrono::seconds timeout) {
+    return wait_task(id, timeout, [](const msg::RobotState&) {});
+  }
+
+  /// Collects robot states for `duration`.
+  std::vector<msg::RobotState> collect_states(std::chrono::milliseconds duration) {
+    std::vector<msg::RobotState> out;
+    const auto until = std::chrono::steady_clock::now() + duration;
+    while (std::chrono::steady_clock::now() < until) {
+      if (states_.wait(std::chrono::milliseconds(5)))
+        while (states_.take(state_)) out.push_back(state_);
+    }
+    return out;
+  }
+
+  /// The newest robot state (waits up to 1 s for one).
+  msg::RobotState latest_state() {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    while (std::chrono::steady_clock::now() < until) {
+      if (states_.wait(std::chrono::milliseconds(10)) && states_.take_latest(state_) > 0) break;
+    }
+    return state_;
+  }
+
+ private:
+  cell::dds::Participant participant_;
+  cell::dds::Writer<msg::TaskRequestPubSubType> requests_;
+  cell::dds::Reader<msg::TaskStatusPubSubType> statuses_;
+  cell::dds::Reader<msg::RobotStatePubSubType> states_;
+  cell::dds::Reader<msg::WrenchPubSubType> wrenches_;
+  msg::RobotState state_;
+  msg::Wrench wrench_;
+  uint32_t next_id_ = 0;
+};
+
+}  // namespace cell::test
