@@ -33,6 +33,7 @@ set(CELL_SOURCE_DEPLOY_DIR "${CMAKE_CURRENT_SOURCE_DIR}/deploy")
 add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(services)
+add_subdirectory(deploy/systemd)
 
 if(CELL_BUILD_TESTS)
   enable_testing()

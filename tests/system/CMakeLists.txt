@@ -1,0 +1,16 @@
+# System tests: the cell's systemd units.
+find_program(SYSTEMD_ANALYZE systemd-analyze)
+if(SYSTEMD_ANALYZE)
+  add_test(NAME system_units_verify
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_units.sh ${CMAKE_BINARY_DIR}/deploy/systemd/test)
+  set_tests_properties(system_units_verify PROPERTIES LABELS system)
+  # the check itself must catch a mistake: a unit with a misspelt key fails it
+  add_test(NAME system_units_verify_catches_unknown_key
+           COMMAND ${CMAKE_COMMAND} -DUNIT_DIR=${CMAKE_BINARY_DIR}/deploy/systemd/test
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/broken-units
+                   -DVERIFY=${CMAKE_CURRENT_SOURCE_DIR}/verify_units.sh
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/verify_catches_mistake.cmake)
+  set_tests_properties(system_units_verify_catches_unknown_key PROPERTIES LABELS system)
+else()
+  message(STATUS "systemd-analyze not found: unit verification tests not added")
+endif()
