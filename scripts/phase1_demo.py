@@ -79,7 +79,7 @@ def main():
     p.add_argument("--build", required=True)
     p.add_argument("--config", required=True)
     p.add_argument("--out", required=True)
-    p.add_argument("--start-z", type=float, default=0.075, help="TCP height above the pins at the start [m]")
+    p.add_argument("--start-z", type=float, default=0.065, help="TCP height at the start, above the pins (heads at 0.053) [m]")
     p.add_argument("--only", help="run only this strategy")
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)

@@ -21,7 +21,8 @@ sensor:
   cutoff_hz: 100                     # first-order low-pass
   force_range: 660                   # [N] rated range per force channel: beyond is saturation
   torque_range: 60                   # [N*m]
-  stale_timeout: 0.01                # [s] no reading for this long: samples flagged stale
+  stale_timeout: 0.03                # [s] no reading for this long: samples flagged stale
+                                     # (30 periods: a virtual machine's wake-ups can be late by ms)
 
 robot:                               # 800 mm-reach SCARA (datasheet-class values, see README)
   l1: 0.45
@@ -36,7 +37,7 @@ motion:
   driver: sim
   rate_hz: 1000
   command_timeout: 0.02              # [s] no command for this long: the robot stops
-  state_timeout: 0.02                # [s] no joint state for this long: fault
+  state_timeout: 0.03                # [s] no joint state for this long: fault
   max_linear_speed: 0.25             # [m/s]
   max_angular_speed: 3.0             # [rad/s]
   pose_linear_speed: 0.05
@@ -49,8 +50,8 @@ motion:
     z: [0.03, 0.25]                  # [m] TCP height: never below 10 mm under the seat (z = 0.04)
 
 force:
-  wrench_timeout: 0.01               # [s] no wrench for this long: the task fails, robot stopped
-  state_timeout: 0.02                # [s]
+  wrench_timeout: 0.03               # [s] no wrench for this long: the task fails, robot stopped
+  state_timeout: 0.03                # [s]
   limits:
     force: 200                       # [N] any |F| above aborts the task
     torque: 20                       # [N*m]

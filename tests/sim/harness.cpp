@@ -1,5 +1,6 @@
 #include "harness.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
