@@ -20,3 +20,6 @@ target_link_libraries(cell-sim PRIVATE cell::sim cell::dds)
 
 cell_service(cellctl cellctl/main.cpp)
 target_link_libraries(cellctl PRIVATE cell::control cell::dds)
+
+cell_service(cell-calibrate cell-calibrate/main.cpp)
+target_link_libraries(cell-calibrate PRIVATE cell::calibration)

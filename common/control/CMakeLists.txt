@@ -4,6 +4,7 @@ add_library(cell_control
   src/move.cpp
   src/guarded.cpp
   src/active_compliance.cpp
+  src/c_surface.cpp
   src/task_supervisor.cpp)
 target_include_directories(cell_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cell_control PUBLIC cell::kinematics Eigen3::Eigen PRIVATE cell::warnings)

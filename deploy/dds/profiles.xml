@@ -1,15 +1,36 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  QoS of the cell, one host (the default transports of Fast DDS 2.9: shared memory between
-  processes of one host, UDPv4 otherwise). Loaded by every service (see cell/dds/topics.hpp
-  for which topic uses which profile). Point FASTDDS_DEFAULT_PROFILES_FILE or
-  the services' flag (profiles) at another file to change transports.
+  QoS of the cell, all processes on one host: shared memory, and UDPv4 on the loopback
+  interface only (so that DDS tools on the host can still join; nothing leaves the host).
+  Loaded by every service (see cell/dds/topics.hpp for which topic uses which profile).
+  Point FASTDDS_DEFAULT_PROFILES_FILE, or the services' flag (profiles), at
+  profiles-udp.xml or profiles-discovery-server.xml to run the cell across hosts.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
+
     <participant profile_name="cell_participant">
       <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>shm</transport_id>
+          <transport_id>udp_loopback</transport_id>
+        </userTransports>
         <builtin>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
           <discovery_config>
             <!-- a dead process is noticed within 3 s rather than the default 20 s -->
             <leaseDuration><sec>3</sec></leaseDuration>

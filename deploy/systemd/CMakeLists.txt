@@ -30,7 +30,7 @@ endfunction()
 
 set(install_units ${CMAKE_CURRENT_BINARY_DIR}/install)
 cell_generate_units(${install_units} ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/cell
-                    ${CMAKE_INSTALL_FULL_SYSCONFDIR}/cell/cell.env)
+                    /etc/cell/cell.env)
 cell_generate_units(${CMAKE_CURRENT_BINARY_DIR}/test ${CMAKE_BINARY_DIR}/services ${CELL_SOURCE_DEPLOY_DIR}
                     ${CMAKE_CURRENT_BINARY_DIR}/test/cell.env)
 

@@ -89,14 +89,14 @@ class ForceService {
   void spin() {
     while (!stop_requested()) {
       notify_watchdog();
-      const bool got_wrench = wrenches_.wait(std::chrono::milliseconds(5)) && wrenches_.take_latest(wrench_) > 0;
+      const bool got_wrench = wrenches_.wait(std::chrono::milliseconds(2)) && wrenches_.take_latest(wrench_) > 0;
       const int64_t now = monotonic_ns();
       if (got_wrench) wrench_rx_ns_ = now;
       if (states_.take_latest(state_) > 0) state_rx_ns_ = now;
       while (requests_.take(request_)) handle_request(now);
       if (supervisor_) {
         if (got_wrench) control_cycle(now);
-        else check_freshness(now);
+        else wait_for_wrench(now);
       }
       if (supervisor_ && now - status_ns_ > 100000000) publish_status();
     }
@@ -186,9 +186,14 @@ class ForceService {
     return m;
   }
 
-  void check_freshness(int64_t now) {
-    if (!wrench_fresh(now)) finish(msg::TASK_FAILED, "no wrench from cell-sensor within the deadline; robot stopped");
+  // Between wrench samples the robot must not move blind, but a short gap (a late wake-up
+  // somewhere upstream) should not end the task: hold still, and fail only once the wrench
+  // is older than the deadline.
+  void wait_for_wrench(int64_t now) {
+    if (!wrench_fresh(now)) return finish(msg::TASK_FAILED, "no wrench from cell-sensor within the deadline; robot stopped");
+    if (now - command_ns_ > kHoldAfterNs) send(control::Command::velocity(Eigen::Vector4d::Zero()));
   }
+  static constexpr int64_t kHoldAfterNs = 3000000;  // 3 ms without a wrench: hold
 
   void control_cycle(int64_t now) {
     if (wrench_.flags() != 0)
@@ -218,6 +223,7 @@ class ForceService {
     command_.speed_limit()[0] = c.linear_speed;
     command_.speed_limit()[1] = c.angular_speed;
     commands_.write(command_);
+    command_ns_ = monotonic_ns();
   }
 
   void finish(msg::TaskState state, const std::string& reason) {
@@ -256,7 +262,7 @@ class ForceService {
   msg::MotionCommand command_;
   msg::TaskStatus status_;
   std::unique_ptr<control::TaskSupervisor> supervisor_;
-  int64_t wrench_rx_ns_ = 0, state_rx_ns_ = 0, status_ns_ = 0, start_stamp_ns_ = 0;
+  int64_t wrench_rx_ns_ = 0, state_rx_ns_ = 0, status_ns_ = 0, start_stamp_ns_ = 0, command_ns_ = 0;
   uint64_t command_seq_ = 0, first_command_seq_ = 0, status_seq_ = 0;
 };
 

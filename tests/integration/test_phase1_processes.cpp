@@ -76,13 +76,18 @@ TEST_F(Phase1Processes, GuardedMoveJamsFrom4mmAndStopsTheRobot) {
   ASSERT_EQ(st.state(), msg::TASK_FAILED) << st.reason().to_string();
   EXPECT_NE(st.reason().to_string().find("jammed"), std::string::npos) << st.reason().to_string();
   EXPECT_GT(st.final_pose()[2], kSeatZ + 0.0015);
-  // stopped: the robot holds still after the failure
-  const auto states = client_->collect_states(300ms);
-  ASSERT_FALSE(states.empty());
+  // stopped, and not left pushing: the servo holds the position measured at the stop, so
+  // the arm relaxes (rings briefly, since it was compressed by the 100 N) and comes to rest
+  const auto states = client_->collect_states(600ms);
+  ASSERT_GT(states.size(), 300u);
   for (const auto& s : states) {
+    // states queued before the stop command reached cell-motion (same host clock)
+    if (s.header().stamp_ns() < st.header().stamp_ns() + 5000000) continue;
     EXPECT_EQ(s.mode(), msg::MODE_STOPPED);
-    EXPECT_LT(std::abs(s.twist()[2]), 1e-3) << "robot still moving down after the jam";
+    EXPECT_GT(s.pose()[2], st.final_pose()[2] - 0.0005) << "robot moved on down after the jam";
   }
+  for (size_t i = states.size() - 100; i < states.size(); ++i)
+    EXPECT_LT(std::abs(states[i].twist()[2]), 1e-3) << "robot not at rest 0.5 s after the jam";
 }
 
 TEST_F(Phase1Processes, KillingCellForceMidTaskStopsTheRobotWithinTheCommandTimeout) {

@@ -14,3 +14,7 @@ if(SYSTEMD_ANALYZE)
 else()
   message(STATUS "systemd-analyze not found: unit verification tests not added")
 endif()
+
+# A real systemd in a container: start the cell, SIGKILL restart, watchdog restart.
+add_test(NAME system_nspawn_cell COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/nspawn_cell.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(system_nspawn_cell PROPERTIES LABELS system SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)

@@ -31,20 +31,22 @@ ActiveComplianceStrategy::ActiveComplianceStrategy(const Parameters& p)
   law_.max_speed = p.get("max_speed");
 }
 
-void ActiveComplianceStrategy::start(const Measurement&) { settled_since_ = -1.0; }
+void ActiveComplianceStrategy::start(const Measurement&) { settled_since_ = stalled_since_ = -1.0; }
 
 StepResult ActiveComplianceStrategy::step(const Measurement& m) {
   StepResult r;
   const bool in_band = std::abs(m.force(2) - law_.desired(2)) <= force_tolerance_;
-  if (!in_band) {
-    settled_since_ = -1.0;
-  } else if (settled_since_ < 0.0) {
-    settled_since_ = m.time;
-  }
   const bool seated = std::isnan(seat_z_) || std::abs(m.pose(2) - seat_z_) <= seat_tolerance_;
-  const double held = settled_since_ < 0.0 ? 0.0 : m.time - settled_since_;
+  // two timers: regulated while seated (done) and regulated while not seated (jammed)
+  const bool settling = in_band && seated, stalling = in_band && !seated;
+  if (!settling) settled_since_ = -1.0;
+  else if (settled_since_ < 0.0) settled_since_ = m.time;
+  if (!stalling) stalled_since_ = -1.0;
+  else if (stalled_since_ < 0.0) stalled_since_ = m.time;
+  const double settled = settled_since_ < 0.0 ? 0.0 : m.time - settled_since_;
+  const double held = stalled_since_ < 0.0 ? 0.0 : m.time - stalled_since_;
   char buf[200];
-  if (in_band && seated && held >= settle_time_) {
+  if (settling && settled >= settle_time_) {
     r.outcome = Outcome::succeeded;
     r.command = Command::stop();
     std::snprintf(buf, sizeof buf, "assembled: Fz = %.1f N at z = %.2f mm, |Fxy| = %.2f N", m.force(2),
@@ -52,7 +54,7 @@ StepResult ActiveComplianceStrategy::step(const Measurement& m) {
     r.reason = buf;
     return r;
   }
-  if (in_band && !seated && held >= stall_time_) {
+  if (stalling && held >= stall_time_) {
     r.outcome = Outcome::failed;
     r.command = Command::stop();
     std::snprintf(buf, sizeof buf, "jammed: Fz = %.1f N held %.1f s at z = %.2f mm, %.2f mm from the seat",

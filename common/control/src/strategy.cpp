@@ -1,13 +1,15 @@
 #include "cell/control/strategy.hpp"
 
 #include "cell/control/active_compliance.hpp"
+#include "cell/control/c_surface.hpp"
 #include "cell/control/guarded.hpp"
 #include "cell/control/move.hpp"
 
 namespace cell::control {
 
 const std::vector<std::string>& strategy_names() {
-  static const std::vector<std::string> names = {"move", "guarded", "active-compliance"};
+  static const std::vector<std::string> names = {"move", "guarded", "active-compliance",
+                                                "c-surface", "hybrid-fixed", "hybrid-tool"};
   return names;
 }
 
@@ -15,6 +17,9 @@ const ParameterSpecs& strategy_parameters(const std::string& name) {
   if (name == "move") return MoveStrategy::specs();
   if (name == "guarded") return GuardedStrategy::specs();
   if (name == "active-compliance") return ActiveComplianceStrategy::specs();
+  if (name == "c-surface") return CSurfaceStrategy::specs();
+  if (name == "hybrid-fixed") return HybridFixedStrategy::specs();
+  if (name == "hybrid-tool") return HybridToolStrategy::specs();
   std::string allowed;
   for (const auto& n : strategy_names()) allowed += (allowed.empty() ? "" : ", ") + n;
   throw ParameterError("unknown strategy '" + name + "'; allowed: " + allowed);
@@ -25,6 +30,9 @@ std::unique_ptr<Strategy> make_strategy(const std::string& name, const NamedValu
   const Parameters p = Parameters::resolve(strategy_parameters(name), defaults, request, context);
   if (name == "move") return std::make_unique<MoveStrategy>(p);
   if (name == "guarded") return std::make_unique<GuardedStrategy>(p);
+  if (name == "c-surface") return std::make_unique<CSurfaceStrategy>(p);
+  if (name == "hybrid-fixed") return std::make_unique<HybridFixedStrategy>(p);
+  if (name == "hybrid-tool") return std::make_unique<HybridToolStrategy>(p);
   return std::make_unique<ActiveComplianceStrategy>(p);
 }
 

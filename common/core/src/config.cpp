@@ -83,22 +83,23 @@ std::vector<std::string> ConfigNode::keys() const {
   return out;
 }
 
-double ConfigNode::to_number(const YAML::Node& n, const std::string& key) const {
-  if (!n.IsScalar()) fail(key, "expected a number, got " + show(n));
+double ConfigNode::to_number(const YAML::Node& n, const std::string& key, double lo, double hi) const {
+  const std::string allowed = "a finite number in " + range_text(lo, hi);
+  if (!n.IsScalar()) fail(key, "expected " + allowed + ", got " + show(n));
   double v = 0;
   try {
     v = n.as<double>();
   } catch (const YAML::Exception&) {
-    fail(key, "expected a number, got " + show(n));
+    fail(key, "expected " + allowed + ", got " + show(n));
   }
-  if (!std::isfinite(v)) fail(key, "expected a finite number, got " + show(n));
+  if (!std::isfinite(v)) fail(key, "expected " + allowed + ", got " + show(n));
   return v;
 }
 
 double ConfigNode::number(const std::string& key, double lo, double hi) const {
   YAML::Node n = child(key);
   if (!n.IsDefined() || n.IsNull()) fail(key, "missing; expected a number in " + range_text(lo, hi));
-  double v = to_number(n, key);
+  double v = to_number(n, key, lo, hi);
   if (v < lo || v > hi) fail(key, "expected a number in " + range_text(lo, hi) + ", got " + show(n));
   return v;
 }
@@ -186,7 +187,7 @@ std::vector<double> ConfigNode::number_list(const std::string& key, std::size_t 
   std::vector<double> out;
   for (std::size_t i = 0; i < size; ++i) {
     std::string item = key + "[" + std::to_string(i) + "]";
-    double v = to_number(n[i], item);
+    double v = to_number(n[i], item, lo, hi);
     if (v < lo || v > hi) fail(item, "expected a number in " + range_text(lo, hi) + ", got " + show(n[i]));
     out.push_back(v);
   }

@@ -116,6 +116,7 @@ bool Servo::on_command(const ServoCommand& c, int64_t now_ns) {
       return false;
     }
   }
+  if (mode_ == Mode::fault) return false;  // the arm is silent: nothing can be applied
   last_seq_ = c.seq;
   answered_wrench_seq_ = c.answers_wrench_seq;
   command_ = c;
@@ -125,7 +126,6 @@ bool Servo::on_command(const ServoCommand& c, int64_t now_ns) {
     stop(kFaultStopRequested, "stop command received");
     return true;
   }
-  if (mode_ == Mode::fault) return true;  // applied once the arm reports again
   faults_ = 0;
   reason_.clear();
   if (mode_ == Mode::stopped || mode_ == Mode::hold) target_ = kin_.forward(q_set_);

@@ -45,7 +45,8 @@ Processed WrenchPipeline::process(const Reading& raw) {
   }
   out.saturated = (raw.force.cwiseAbs().maxCoeff() > config_.force_range) ||
                   (raw.torque.cwiseAbs().maxCoeff() > config_.torque_range);
-  if (tare_count_ >= 0) {
+  const bool taring = tare_count_ >= 0;
+  if (taring) {
     sum_.force += raw.force;
     sum_.torque += raw.torque;
     if (++tare_count_ >= config_.tare_samples) {
@@ -66,7 +67,8 @@ Processed WrenchPipeline::process(const Reading& raw) {
     filtered_.torque += alpha_ * (base.torque - filtered_.torque);
   }
   out.wrench = filtered_;
-  out.tared = tared();
+  // the reading that completes the tare is still one of the tare window
+  out.tared = !taring;
   return out;
 }
 

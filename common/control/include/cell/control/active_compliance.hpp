@@ -37,7 +37,8 @@ class ActiveComplianceStrategy : public Strategy {
  private:
   ActiveComplianceLaw law_;
   double seat_z_, seat_tolerance_, force_tolerance_, settle_time_, stall_time_;
-  double settled_since_ = -1.0;  ///< time the force entered its band, -1 if outside
+  double settled_since_ = -1.0;  ///< since when regulated and seated, -1 if not
+  double stalled_since_ = -1.0;  ///< since when regulated but not seated, -1 if not
 };
 
 }  // namespace cell::control

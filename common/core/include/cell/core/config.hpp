@@ -72,7 +72,7 @@ class ConfigNode {
  private:
   ConfigNode(YAML::Node node, std::shared_ptr<std::string> file, std::string path);
   YAML::Node child(const std::string& key) const;  // marks key as read; null if absent
-  double to_number(const YAML::Node& n, const std::string& key) const;
+  double to_number(const YAML::Node& n, const std::string& key, double lo, double hi) const;
 
   YAML::Node node_;
   std::shared_ptr<std::string> file_;

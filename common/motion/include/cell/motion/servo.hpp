@@ -10,7 +10,8 @@
 //   stopped - a fault or a stop command: holds the position measured when it stopped
 //             (so the servo does not keep pushing); `faults`/`reason` say why. The next
 //             valid command resumes motion and clears the faults.
-//   fault   - no joint state from the arm within `state_timeout`: no set-point is sent.
+//   fault   - no joint state from the arm within `state_timeout`: no set-point is sent and
+//             commands are refused; when the arm reports again it goes to stopped.
 // Commands must be streamed: in twist or pose mode, no command for `command_timeout` stops.
 // A command that is not finite, has an unknown kind or a negative speed is rejected and
 // stops the robot.

@@ -1,0 +1,419 @@
+#include "cell/calibration/sensor_frame.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Eigenvalues>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "cell/core/config.hpp"
+
+namespace cell::calibration {
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+Eigen::Vector2d rotate(double alpha, const Eigen::Vector2d& v) {
+  const double c = std::cos(alpha), s = std::sin(alpha);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+std::string contact_name(std::size_t i) { return "contact " + std::to_string(i + 1); }
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> out;
+  std::string::size_type start = 0;
+  while (true) {
+    const auto pos = line.find(sep, start);
+    out.push_back(line.substr(start, pos == std::string::npos ? std::string::npos : pos - start));
+    if (pos == std::string::npos) break;
+    start = pos + 1;
+  }
+  return out;
+}
+
+std::string number_text(double v, int digits = 12) {
+  std::ostringstream s;
+  s << std::setprecision(digits) << v;
+  return s.str();
+}
+
+}  // namespace
+
+AngleStats angle_stats(const std::vector<double>& values) {
+  AngleStats st;
+  if (values.empty()) return st;
+  const double n = double(values.size());
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  st.mean = sum / n;
+  double sq = 0.0;
+  for (double v : values) sq += (v - st.mean) * (v - st.mean);
+  st.std = std::sqrt(sq / n);  // population: the paper's convention
+  return st;
+}
+
+SensorFrameReport fit_sensor_frame(const std::vector<Contact>& contacts,
+                                   const FitOptions& options) {
+  const std::size_t n = contacts.size();
+  if (n < 3)
+    throw CalibrationError("sensor-frame calibration needs at least 3 contacts, got " +
+                           std::to_string(n));
+  if (!options.tool_side.allFinite())
+    throw CalibrationError("sensor-frame calibration: the tool-side point is not finite");
+  if (!(options.max_aspect > 0.0 && options.max_aspect <= 1.0))
+    throw CalibrationError("sensor-frame calibration: max_aspect must be in (0, 1]");
+
+  // every contact: finite position, finite non-zero force
+  std::vector<Eigen::Vector2d> u(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Contact& c = contacts[i];
+    if (!c.position.allFinite())
+      throw CalibrationError(contact_name(i) + ": position is not finite");
+    if (!c.force.allFinite()) throw CalibrationError(contact_name(i) + ": force is not finite");
+    const double f = c.force.norm();
+    if (!(f > 0.0) || !std::isfinite(f))
+      throw CalibrationError(contact_name(i) + ": force is zero (no contact)");
+    u[i] = c.force / f;
+  }
+
+  // the ruler's line by total least squares: principal axis of the positions
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  for (const Contact& c : contacts) centroid += c.position;
+  centroid /= double(n);
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const Contact& c : contacts) {
+    const Eigen::Vector2d d = c.position - centroid;
+    cov += d * d.transpose();
+  }
+  cov /= double(n);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);  // eigenvalues ascending
+  const double along = std::sqrt(std::max(0.0, eig.eigenvalues()(1)));
+  if (!(along > 1e-9 * (1.0 + centroid.norm())))
+    throw CalibrationError("the " + std::to_string(n) +
+                           " contacts are all at the same point: no line to fit");
+  Eigen::Vector2d normal = eig.eigenvectors().col(0).normalized();
+  // rms distance to the line from the residuals (the small eigenvalue's square root would
+  // amplify its rounding error)
+  double across = 0.0;
+  for (const Contact& c : contacts) across += std::pow(normal.dot(c.position - centroid), 2);
+  across = std::sqrt(across / double(n));
+  if (across > options.max_aspect * along)
+    throw CalibrationError("the contacts do not lie along a line: rms " +
+                           number_text(across, 4) + " m across the best line, " +
+                           number_text(along, 4) + " m along it");
+  SensorFrameReport r;
+  r.n = n;
+  r.line_point = centroid;
+  r.line_direction = eig.eigenvectors().col(1).normalized();
+  r.line_rms = across;
+
+  // the normal's sign: toward the tool's side of the ruler
+  const double side = normal.dot(options.tool_side - centroid);
+  if (std::abs(side) <= 1e-9 * (1.0 + centroid.norm()))
+    throw CalibrationError(
+        "the ruler's line passes through the tool-side point: cannot tell which side the "
+        "tool is on");
+  if (side < 0.0) normal = -normal;
+  r.normal = normal;
+
+  // alpha in closed form: maximise sum N.R(alpha)u_i
+  double s = 0.0, c = 0.0;
+  for (const Eigen::Vector2d& ui : u) {
+    s += cross(ui, normal);
+    c += normal.dot(ui);
+  }
+  if (std::hypot(s, c) <= 1e-9 * double(n))
+    throw CalibrationError("the contact forces cancel out: their direction is undefined");
+  r.alpha_rad = std::atan2(s, c);
+  r.alpha_deg = r.alpha_rad * kDeg;
+
+  // criterion and per-contact angles after the rotation
+  r.J = 0.0;
+  r.angles_deg.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d v = rotate(r.alpha_rad, u[i]);
+    r.J += (v - normal).squaredNorm();
+    r.angles_deg[i] = std::atan2(cross(normal, v), normal.dot(v)) * kDeg;
+  }
+  const AngleStats st = angle_stats(r.angles_deg);
+  r.mean_deg = st.mean;
+  r.std_deg = st.std;
+  return r;
+}
+
+std::vector<Contact> read_contacts_csv(std::istream& in, const std::string& origin) {
+  static const char* kColumns[] = {"x", "y", "fx", "fy"};
+  std::vector<Contact> out;
+  std::string line;
+  std::size_t number = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (number == 1 && line.size() >= 3 && line.compare(0, 3, "\xEF\xBB\xBF") == 0)
+      line.erase(0, 3);  // a UTF-8 byte-order mark
+    const std::string where = origin + ":" + std::to_string(number) + ": ";
+    if (trim(line).empty()) continue;
+    const std::vector<std::string> fields = split(line, ',');
+    if (!header) {
+      bool ok = fields.size() == 4;
+      for (std::size_t k = 0; ok && k < 4; ++k) ok = trim(fields[k]) == kColumns[k];
+      if (!ok)
+        throw CalibrationError(where + "expected the header line 'x,y,fx,fy', got '" +
+                               trim(line) + "'");
+      header = true;
+      continue;
+    }
+    if (fields.size() != 4)
+      throw CalibrationError(where + "expected 4 columns (x,y,fx,fy), got " +
+                             std::to_string(fields.size()));
+    double v[4];
+    for (std::size_t k = 0; k < 4; ++k) {
+      const std::string text = trim(fields[k]);
+      char* end = nullptr;
+      errno = 0;
+      v[k] = std::strtod(text.c_str(), &end);
+      if (text.empty() || end != text.c_str() + text.size())
+        throw CalibrationError(where + "column " + kColumns[k] + ": '" + text +
+                               "' is not a number");
+      if (!std::isfinite(v[k]) || errno == ERANGE)
+        throw CalibrationError(where + "column " + kColumns[k] + ": '" + text +
+                               "' is not a finite number");
+    }
+    if (v[2] == 0.0 && v[3] == 0.0)
+      throw CalibrationError(where + "zero force (fx = fy = 0): not a contact");
+    Contact c;
+    c.position = Eigen::Vector2d(v[0], v[1]);
+    c.force = Eigen::Vector2d(v[2], v[3]);
+    out.push_back(c);
+  }
+  if (in.bad()) throw CalibrationError(origin + ": read error");
+  if (!header) throw CalibrationError(origin + ": empty, expected the header line 'x,y,fx,fy'");
+  return out;
+}
+
+std::vector<Contact> read_contacts_csv_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw CalibrationError(path + ": cannot open: " + std::strerror(errno));
+  return read_contacts_csv(in, path);
+}
+
+std::string to_json(const SensorFrameReport& r) {
+  std::ostringstream o;
+  o << std::setprecision(12);
+  o << "{\"alpha_deg\": " << r.alpha_deg << ", \"J\": " << r.J << ", \"angles_deg\": [";
+  for (std::size_t i = 0; i < r.angles_deg.size(); ++i)
+    o << (i ? ", " : "") << r.angles_deg[i];
+  o << "], \"mean_deg\": " << r.mean_deg << ", \"std_deg\": " << r.std_deg
+    << ", \"alpha_rad\": " << r.alpha_rad << ", \"n\": " << r.n << ", \"normal\": ["
+    << r.normal.x() << ", " << r.normal.y() << "], \"line_point\": [" << r.line_point.x()
+    << ", " << r.line_point.y() << "], \"line_direction\": [" << r.line_direction.x() << ", "
+    << r.line_direction.y() << "], \"line_rms_m\": " << r.line_rms
+    << ", \"std_kind\": \"population\"}";
+  return o.str();
+}
+
+std::string to_text(const SensorFrameReport& r) {
+  std::ostringstream o;
+  o << std::fixed;
+  o << "sensor-frame calibration from " << r.n << " contacts\n";
+  o << "  alpha      " << std::setprecision(6) << r.alpha_deg << " deg  (" << std::setprecision(8)
+    << r.alpha_rad << " rad)\n";
+  o << "  J          " << std::setprecision(6) << r.J << "\n";
+  o << "  ruler      through (" << r.line_point.x() << ", " << r.line_point.y()
+    << ") m, normal (" << r.normal.x() << ", " << r.normal.y() << "), rms "
+    << std::setprecision(6) << r.line_rms * 1000.0 << " mm off the line\n";
+  o << "  point   angle between N and R(alpha)F [deg]\n";
+  for (std::size_t i = 0; i < r.angles_deg.size(); ++i)
+    o << "  " << std::setw(5) << (i + 1) << "   " << std::setw(10) << std::setprecision(4)
+      << r.angles_deg[i] << "\n";
+  o << "  mean       " << std::setprecision(6) << r.mean_deg << " deg\n";
+  o << "  std        " << r.std_deg << " deg (population)\n";
+  return o.str();
+}
+
+// ---- the configuration writer
+
+std::string set_sensor_yaw_in_text(const std::string& text, double alpha_deg,
+                                   const std::string& origin) {
+  const std::string field = origin + ": sensor.sensor_yaw_deg: ";
+  if (!std::isfinite(alpha_deg) || alpha_deg < -180.0 || alpha_deg > 180.0)
+    throw ConfigError(field + "expected a number in [-180, 180], got " + number_text(alpha_deg));
+  try {
+    (void)YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin + ": not valid YAML, not edited: " + e.what());
+  }
+
+  // lines, each without its '\n' ('\r' of a CRLF file stays in the line and is kept)
+  std::vector<std::string> lines = split(text, '\n');
+  auto body = [](const std::string& l) {
+    return (!l.empty() && l.back() == '\r') ? l.substr(0, l.size() - 1) : l;
+  };
+  auto is_blank_or_comment = [](const std::string& l) {
+    const auto b = l.find_first_not_of(" \t\r");
+    return b == std::string::npos || l[b] == '#';
+  };
+
+  // the top-level `sensor:` line, exactly once
+  std::vector<std::size_t> sections;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string l = body(lines[i]);
+    if (l.compare(0, 7, "sensor:") != 0) continue;
+    const std::string rest = trim(l.substr(7));
+    if (rest.empty() || rest[0] == '#') sections.push_back(i);
+  }
+  if (sections.size() != 1)
+    throw ConfigError(origin + ": expected exactly one top-level 'sensor:' section (block "
+                      "mapping), found " + std::to_string(sections.size()));
+
+  // the section's lines: up to the next line starting in column 0 (comments aside)
+  std::size_t end = sections[0] + 1;
+  while (end < lines.size()) {
+    const std::string l = body(lines[end]);
+    if (!l.empty() && l[0] != ' ' && l[0] != '\t' && l[0] != '#') break;
+    ++end;
+  }
+  std::size_t indent = std::string::npos;
+  std::vector<std::size_t> hits;
+  for (std::size_t i = sections[0] + 1; i < end; ++i) {
+    const std::string l = body(lines[i]);
+    if (is_blank_or_comment(l)) continue;
+    const std::size_t lead = l.find_first_not_of(" \t");
+    if (indent == std::string::npos) indent = lead;
+    if (lead != indent) continue;  // deeper: a child of another key
+    const std::string key = "sensor_yaw_deg";
+    if (l.compare(lead, key.size(), key) != 0) continue;
+    const std::size_t after = l.find_first_not_of(" \t", lead + key.size());
+    if (after != std::string::npos && l[after] == ':') hits.push_back(i);
+  }
+  if (hits.size() != 1)
+    throw ConfigError(field + "expected the key exactly once in the sensor section, found " +
+                      std::to_string(hits.size()));
+
+  // replace the value, keep the comment (in its column if the new value fits)
+  const std::size_t i = hits[0];
+  const bool cr = !lines[i].empty() && lines[i].back() == '\r';
+  const std::string l = body(lines[i]);
+  const std::size_t colon = l.find(':', l.find("sensor_yaw_deg"));
+  std::size_t comment = std::string::npos;
+  for (std::size_t k = colon + 1; k < l.size(); ++k)
+    if (l[k] == '#' && (l[k - 1] == ' ' || l[k - 1] == '\t')) {
+      comment = k;
+      break;
+    }
+  const std::string value_part = l.substr(colon + 1, comment == std::string::npos
+                                                         ? std::string::npos
+                                                         : comment - colon - 1);
+  if (trim(value_part).empty())
+    throw ConfigError(field + "the key has no value on its line, not edited");
+  const std::size_t value_start = l.find_first_not_of(" \t", colon + 1);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6f", alpha_deg);
+  std::string value = buf;
+  if (value == "-0.000000") value = "0.000000";
+  std::string edited = l.substr(0, value_start) + value;
+  if (comment != std::string::npos) {
+    const std::size_t pad = edited.size() < comment ? comment - edited.size() : 1;
+    edited += std::string(pad, ' ') + l.substr(comment);
+  }
+  lines[i] = edited + (cr ? "\r" : "");
+
+  std::string out;
+  for (std::size_t k = 0; k < lines.size(); ++k) out += (k ? "\n" : "") + lines[k];
+
+  // the edited text must read back as the new value
+  try {
+    const YAML::Node root = YAML::Load(out);
+    const double back = root["sensor"]["sensor_yaw_deg"].as<double>();
+    if (std::abs(back - alpha_deg) > 1e-6) throw ConfigError(field + "reads back as " +
+                                                             number_text(back));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(field + "the edited file does not read back: " + e.what());
+  }
+  return out;
+}
+
+void write_sensor_yaw(const std::string& config_path, double alpha_deg) {
+  namespace fs = std::filesystem;
+  // replace the file a symbolic link points to, not the link
+  std::error_code ec;
+  const fs::path target = fs::canonical(config_path, ec);
+  if (ec) throw ConfigError(config_path + ": cannot open: " + ec.message());
+
+  std::string text;
+  {
+    std::ifstream in(target, std::ios::binary);
+    if (!in) throw ConfigError(config_path + ": cannot open: " + std::strerror(errno));
+    std::ostringstream s;
+    s << in.rdbuf();
+    if (in.bad()) throw ConfigError(config_path + ": read error");
+    text = s.str();
+  }
+  const std::string out = set_sensor_yaw_in_text(text, alpha_deg, config_path);
+
+  struct stat st {};
+  if (::stat(target.c_str(), &st) != 0)
+    throw ConfigError(config_path + ": cannot stat: " + std::strerror(errno));
+  std::string tmp = target.string() + ".tmp.XXXXXX";
+  const int fd = ::mkstemp(tmp.data());
+  if (fd < 0)
+    throw ConfigError(config_path + ": cannot create a temporary file beside it: " +
+                      std::strerror(errno));
+  auto fail = [&](const std::string& what) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw ConfigError(config_path + ": " + what + ": " + std::strerror(err));
+  };
+  std::size_t done = 0;
+  while (done < out.size()) {
+    const ssize_t w = ::write(fd, out.data() + done, out.size() - done);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      fail("cannot write the temporary file");
+    }
+    done += std::size_t(w);
+  }
+  if (::fchmod(fd, st.st_mode & 07777) != 0) fail("cannot set the temporary file's mode");
+  if (::fsync(fd) != 0) fail("cannot flush the temporary file");
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw ConfigError(config_path + ": cannot close the temporary file: " + std::strerror(err));
+  }
+  if (::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw ConfigError(config_path + ": cannot replace the file: " + std::strerror(err));
+  }
+  // make the rename itself durable
+  const int dir = ::open(target.parent_path().c_str(), O_RDONLY | O_DIRECTORY);
+  if (dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
+}
+
+}  // namespace cell::calibration

@@ -1,0 +1,23 @@
+# Unit tests, one executable per library, mirroring common/: plain C++, no DDS, no
+# simulator, no sleeping (time is driven through the APIs' time arguments).
+include(GoogleTest)
+
+function(cell_unit_test name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main cell::warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
+endfunction()
+
+cell_unit_test(unit_config          core/test_config.cpp                cell::core)
+cell_unit_test(unit_scara           kinematics/test_scara.cpp           cell::kinematics)
+cell_unit_test(unit_control         control/test_control.cpp            cell::control)
+cell_unit_test(unit_wrench_pipeline sensing/test_wrench_pipeline.cpp    cell::sensing)
+cell_unit_test(unit_servo           motion/test_servo.cpp               cell::motion)
+cell_unit_test(unit_sensor_frame    calibration/test_sensor_frame.cpp   cell::calibration)
+target_compile_definitions(unit_sensor_frame PRIVATE
+  CELL_CALIBRATE_BIN="$<TARGET_FILE:cell-calibrate>"
+  CELL_SIM_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config/cell-sim.yaml")
+add_dependencies(unit_sensor_frame cell-calibrate)
+cell_unit_test(unit_reference_trajectory learning/test_reference_trajectory.cpp cell::learning)
+cell_unit_test(unit_c_surface       control/test_c_surface.cpp          cell::control)
