@@ -81,7 +81,8 @@ inside systemctl start cell.target || fail "systemctl start cell.target"
 for s in cell-sim cell-sensor cell-motion cell-force; do
   [[ "$(inside systemctl is-active $s)" == active ]] || fail "$s is not active after starting cell.target"
 done
-cellctl() { inside /usr/local/bin/cellctl --domain "$domain" "$@"; }
+# as the services' user: shared-memory segments are per user
+cellctl() { inside setpriv --reuid=cell --regid=cell --clear-groups /usr/local/bin/cellctl --domain "$domain" "$@"; }
 cellctl wait-ready --timeout 30 || fail "cell not ready"
 
 phase1() {
