@@ -5,7 +5,8 @@ add_library(cell_control
   src/guarded.cpp
   src/active_compliance.cpp
   src/c_surface.cpp
-  src/task_supervisor.cpp)
+  src/task_supervisor.cpp
+  src/force_config.cpp)
 target_include_directories(cell_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cell_control PUBLIC cell::kinematics Eigen3::Eigen PRIVATE cell::warnings)
+target_link_libraries(cell_control PUBLIC cell::kinematics cell::core Eigen3::Eigen PRIVATE cell::warnings)
 add_library(cell::control ALIAS cell_control)

@@ -11,6 +11,7 @@
 #include <exception>
 #include <optional>
 
+#include "cell/control/force_config.hpp"
 #include "cell/control/strategy.hpp"
 #include "cell/control/task_supervisor.hpp"
 #include "cell/core/config.hpp"
@@ -30,58 +31,16 @@ const char* kUsage =
     "usage: cell-force --config FILE [--domain N] [--profiles FILE]\n"
     "reads the 'force' section of the cell configuration";
 
-struct ForceConfig {
-  double wrench_timeout = 0.01;  // [s]
-  double state_timeout = 0.02;   // [s]
-  control::SafetyLimits limits;
-  std::map<std::string, control::NamedValues> defaults;  // per strategy
-};
-
-ForceConfig force_config_from(const ConfigNode& s) {
-  ForceConfig c;
-  c.wrench_timeout = s.number("wrench_timeout", 1e-3, 1.0);
-  c.state_timeout = s.number("state_timeout", 1e-3, 1.0);
-  ConfigNode limits = s.section("limits");
-  c.limits.force_limit = limits.number("force", 1.0, 5000.0);
-  c.limits.torque_limit = limits.number("torque", 0.01, 500.0);
-  c.limits.timeout = limits.number("task_timeout", 0.1, 3600.0);
-  limits.finish();
-  if (s.has("strategies")) {
-    ConfigNode strategies = s.section("strategies");
-    for (const auto& name : strategies.keys()) {
-      const control::ParameterSpecs* specs = nullptr;
-      try {
-        specs = &control::strategy_parameters(name);
-      } catch (const control::ParameterError& e) {
-        strategies.fail(name, e.what());
-      }
-      ConfigNode one = strategies.section(name);
-      control::NamedValues values;
-      for (const auto& key : one.keys()) {
-        const control::ParameterSpec* spec = nullptr;
-        std::string allowed;
-        for (const auto& candidate : *specs) {
-          if (candidate.name == key) spec = &candidate;
-          allowed += (allowed.empty() ? "" : ", ") + candidate.name;
-        }
-        if (!spec) one.fail(key, "unknown parameter of " + name + "; allowed: " + allowed);
-        values.emplace_back(key, one.number(key, spec->lo, spec->hi));
-      }
-      c.defaults[name] = values;
-    }
-  }
-  return c;
-}
-
 class ForceService {
  public:
-  ForceService(const ForceConfig& config, cell::dds::Participant& p)
+  ForceService(const control::ForceConfig& config, cell::dds::Participant& p)
       : config_(config),
         wrenches_(p, topics::kWrench, qos::kStreamReader),
         states_(p, topics::kRobotState, qos::kStreamReader),
         requests_(p, topics::kTaskRequest, qos::kRequestReader),
         commands_(p, topics::kRobotCommand, qos::kCommandWriter),
-        status_writer_(p, topics::kTaskStatus, qos::kStatusWriter) {
+        status_writer_(p, topics::kTaskStatus, qos::kStatusWriter),
+        control_writer_(p, topics::kControlState, qos::kStreamWriter) {
     status_.state(msg::TASK_IDLE);
     publish_status();
   }
@@ -91,7 +50,10 @@ class ForceService {
       notify_watchdog();
       const bool got_wrench = wrenches_.wait(std::chrono::milliseconds(2)) && wrenches_.take_latest(wrench_) > 0;
       const int64_t now = monotonic_ns();
-      if (got_wrench) wrench_rx_ns_ = now;
+      if (got_wrench) {
+        wrench_rx_ns_ = now;
+        wrench_rx_realtime_ns_ = realtime_ns();
+      }
       if (states_.take_latest(state_) > 0) state_rx_ns_ = now;
       while (requests_.take(request_)) handle_request(now);
       if (supervisor_) {
@@ -151,6 +113,7 @@ class ForceService {
     if (state_.mode() == msg::MODE_FAULT) return reject(r, "robot in fault: " + state_.fault_reason().to_string());
 
     supervisor_ = std::make_unique<control::TaskSupervisor>(std::move(s), config_.limits);
+    estimate_ = control::ControlEstimate{};
     start_stamp_ns_ = wrench_.header().stamp_ns();
     first_command_seq_ = command_seq_ + 1;
     status_ = msg::TaskStatus();
@@ -203,8 +166,12 @@ class ForceService {
                                       msg::FAULT_WORKSPACE | msg::FAULT_JOINT_LIMIT | msg::FAULT_DRIVER_STALE;
     if (state_.last_command_seq() >= first_command_seq_ && (state_.faults() & kRobotFaults))
       return finish(msg::TASK_FAILED, "robot stopped: " + state_.fault_reason().to_string());
-    const control::StepResult r = supervisor_->step(measurement());
+    const control::Measurement m = measurement();
+    const int64_t t0 = realtime_ns();
+    const control::StepResult r = supervisor_->step(m);
+    const int64_t t1 = realtime_ns();
     send(r.command);
+    publish_control_state(m, r.command, wrench_rx_realtime_ns_, t1 - t0);
     if (r.outcome == control::Outcome::succeeded) finish(msg::TASK_SUCCEEDED, r.reason);
     else if (r.outcome == control::Outcome::failed) finish(msg::TASK_FAILED, r.reason);
   }
@@ -226,6 +193,34 @@ class ForceService {
     command_ns_ = monotonic_ns();
   }
 
+  void publish_control_state(const control::Measurement& m, const control::Command& c, int64_t received_ns,
+                             int64_t compute_ns) {
+    control_.header().seq(command_seq_);
+    control_.header().stamp_ns(command_.header().stamp_ns());
+    control_.task_id(status_.task_id());
+    control_.strategy(status_.strategy());
+    control_.wrench_seq(m.wrench_seq);
+    control_.wrench_stamp_ns(wrench_.header().stamp_ns());
+    control_.wrench_received_ns(received_ns);
+    control_.compute_ns(compute_ns);
+    for (int i = 0; i < 3; ++i) {
+      control_.force()[i] = m.force(i);
+      control_.torque()[i] = m.torque(i);
+    }
+    for (int i = 0; i < 4; ++i) control_.velocity()[i] = c.kind == control::CommandKind::twist ? c.twist(i) : 0.0;
+    control_.has_estimate(supervisor_->strategy().estimate(estimate_));
+    if (!control_.has_estimate()) estimate_ = control::ControlEstimate{};
+    control_.contact(estimate_.contact);
+    for (int i = 0; i < 4; ++i) {
+      control_.normal()[i] = estimate_.normal(i);
+      control_.tangent()[i] = estimate_.tangent(i);
+    }
+    control_.force_error(estimate_.force_error);
+    control_.torque_error(estimate_.torque_error);
+    control_.cases(estimate_.cases);
+    control_writer_.write(control_);
+  }
+
   void finish(msg::TaskState state, const std::string& reason) {
     // Stop first, then report. Sent more than once: the command topic is best effort.
     for (int i = 0; i < 3; ++i) send(control::Command::stop());
@@ -244,18 +239,28 @@ class ForceService {
     if (supervisor_) {
       status_.elapsed(double(wrench_.header().stamp_ns() - start_stamp_ns_) * 1e-9);
       for (int i = 0; i < 3; ++i) status_.peak_force()[i] = supervisor_->peak_force()(i);
+      status_.contact(estimate_.contact);
+      for (int i = 0; i < 4; ++i) {
+        status_.normal()[i] = estimate_.normal(i);
+        status_.tangent()[i] = estimate_.tangent(i);
+      }
+      status_.force_error(estimate_.force_error);
+      status_.torque_error(estimate_.torque_error);
     }
     for (int i = 0; i < 4; ++i) status_.final_pose()[i] = state_.pose()[i];
     status_writer_.write(status_);
     status_ns_ = monotonic_ns();
   }
 
-  ForceConfig config_;
+  control::ForceConfig config_;
   cell::dds::Reader<msg::WrenchPubSubType> wrenches_;
   cell::dds::Reader<msg::RobotStatePubSubType> states_;
   cell::dds::Reader<msg::TaskRequestPubSubType> requests_;
   cell::dds::Writer<msg::MotionCommandPubSubType> commands_;
   cell::dds::Writer<msg::TaskStatusPubSubType> status_writer_;
+  cell::dds::Writer<msg::ControlStatePubSubType> control_writer_;
+  msg::ControlState control_;
+  control::ControlEstimate estimate_;
   msg::Wrench wrench_;
   msg::RobotState state_;
   msg::TaskRequest request_;
@@ -263,17 +268,22 @@ class ForceService {
   msg::TaskStatus status_;
   std::unique_ptr<control::TaskSupervisor> supervisor_;
   int64_t wrench_rx_ns_ = 0, state_rx_ns_ = 0, status_ns_ = 0, start_stamp_ns_ = 0, command_ns_ = 0;
+  int64_t wrench_rx_realtime_ns_ = 0;
   uint64_t command_seq_ = 0, first_command_seq_ = 0, status_seq_ = 0;
 };
 
 int run(const ServiceArgs& args) {
   ConfigNode root = ConfigNode::load_file(args.config_path);
   ConfigNode section = root.section("force");
-  const ForceConfig config = force_config_from(section);
+  const control::ForceConfig config = control::force_config_from_config(section);
+  const RealtimeOptions realtime = realtime_options_from_config(section);
   section.finish();
   cell::dds::Participant participant(args.domain, "cell-force", args.profiles_path);
   ForceService service(config, participant);
-  log_info("ready; strategies: move, guarded, active-compliance");
+  apply_realtime_or_throw(realtime);
+  std::string names;
+  for (const auto& n : control::strategy_names()) names += (names.empty() ? "" : ", ") + n;
+  log_info("ready; strategies: " + names);
   notify_ready("idle");
   service.spin();
   notify_stopping();

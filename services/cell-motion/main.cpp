@@ -64,6 +64,7 @@ int run(const ServiceArgs& args) {
   cell::dds::Participant participant(args.domain, "cell-motion", args.profiles_path);
   drivers::DriverContext ctx{&participant};
   auto arm = drivers::make_arm(section, ctx);
+  const RealtimeOptions realtime = realtime_options_from_config(section);
   section.finish();
 
   cell::dds::Reader<msg::MotionCommandPubSubType> commands(participant, topics::kRobotCommand, qos::kCommandReader);
@@ -80,6 +81,7 @@ int run(const ServiceArgs& args) {
   uint64_t seq = 0;
   std::string last_reason;
   motion::Mode last_mode = servo.mode();
+  apply_realtime_or_throw(realtime);
   PeriodicTimer timer(static_cast<int64_t>(servo_config.period * 1e9));
 
   while (!stop_requested()) {

@@ -29,8 +29,8 @@ int run(const ServiceArgs& args) {
   ConfigNode root = ConfigNode::load_file(args.config_path);
   ConfigNode section = root.section("sim");
   const std::string base_dir = std::filesystem::path(args.config_path).parent_path().string();
+  const RealtimeOptions realtime = realtime_options_from_config(section);
   const sim::SimConfig config = sim::sim_config_from_config(section, base_dir);
-  section.finish();
 
   auto model = std::make_shared<const sim::SceneModel>(config.scene_path);
   sim::CellSim cell(model, config);
@@ -48,6 +48,7 @@ int run(const ServiceArgs& args) {
   msg::JointState joints;
   msg::RawWrench raw;
   uint64_t seq = 0;
+  apply_realtime_or_throw(realtime);
   PeriodicTimer timer(static_cast<int64_t>(config.tick_period * 1e9));
   LogThrottle late_log(std::chrono::seconds(5));
 

@@ -577,4 +577,24 @@ StepResult HybridToolStrategy::step(const Measurement& m) {
           {}};
 }
 
+bool CSurfaceStrategy::estimate(ControlEstimate& out) const {
+  const CSurfaceOutput& o = law_.output();
+  out = ControlEstimate{};
+  out.contact = o.contact;
+  out.force_error = o.force_error;
+  out.torque_error = o.torque_error;
+  out.cases = o.cases;
+  // positions are (x, y[, z]), the angle theta when it moves
+  const Eigen::Index np = o.normal.size() < 3 ? o.normal.size() : 3;
+  for (Eigen::Index i = 0; i < np; ++i) {
+    out.normal(i) = o.normal(i);
+    out.tangent(i) = o.tangent(i);
+  }
+  if (move_theta_ && o.angular_normal.size() > 0) {
+    out.normal(3) = o.angular_normal(0);
+    out.tangent(3) = o.angular_tangent(0);
+  }
+  return true;
+}
+
 }  // namespace cell::control

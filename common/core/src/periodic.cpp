@@ -6,6 +6,9 @@
 
 #include <cerrno>
 #include <cstring>
+#include <stdexcept>
+
+#include "cell/core/log.hpp"
 
 namespace cell {
 namespace {
@@ -50,6 +53,18 @@ void PeriodicTimer::wait() {
   next_ = from_ns(following);
 }
 
+RealtimeOptions realtime_options_from_config(const ConfigNode& service_section) {
+  RealtimeOptions o;
+  if (!service_section.has("realtime")) return o;
+  ConfigNode r = service_section.section("realtime");
+  o.fifo_priority = static_cast<int>(r.integer_or("fifo_priority", 0, 0, 99));
+  o.lock_memory = r.boolean_or("lock_memory", false);
+  o.cpu = static_cast<int>(r.integer_or("cpu", -1, -1, 1023));
+  o.enforce = r.boolean_or("enforce", true);
+  r.finish();
+  return o;
+}
+
 std::string apply_realtime(const RealtimeOptions& options) {
   std::string errors;
   if (options.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
@@ -68,6 +83,20 @@ std::string apply_realtime(const RealtimeOptions& options) {
     if (rc != 0) errors += std::string("CPU affinity failed: ") + std::strerror(rc) + "; ";
   }
   return errors;
+}
+
+void apply_realtime_or_throw(const RealtimeOptions& o) {
+  if (o.fifo_priority == 0 && !o.lock_memory && o.cpu < 0) return;
+  const std::string errors = apply_realtime(o);
+  if (errors.empty()) {
+    log_info("real-time options applied (SCHED_FIFO " + std::to_string(o.fifo_priority) + ", mlockall " +
+             (o.lock_memory ? "on" : "off") + ", cpu " + std::to_string(o.cpu) + ")");
+  } else if (o.enforce) {
+    throw std::runtime_error("real-time options requested but not applied: " + errors +
+                             "(set realtime.enforce: false to run without them)");
+  } else {
+    log_warn("real-time options not applied: " + errors);
+  }
 }
 
 }  // namespace cell

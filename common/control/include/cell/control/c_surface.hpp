@@ -275,6 +275,7 @@ class CSurfaceStrategy : public Strategy {
   /// What the law estimated in the last step (N, T, force errors, contact, cases); the
   /// positions are (x, y[, z]) and the angle theta (if it moves).
   const CSurfaceOutput& estimate() const { return law_.output(); }
+  bool estimate(ControlEstimate& out) const override;
   const InsertionMonitor& monitor() const { return monitor_; }
 
  private:

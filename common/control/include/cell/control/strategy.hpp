@@ -56,12 +56,28 @@ struct StepResult {
   std::string reason;  ///< set when the outcome is not `running`
 };
 
+/// What a strategy estimated at its latest step, for a user watching it decide. Vectors
+/// are over (x, y, z, theta); axes a strategy does not use are zero.
+struct ControlEstimate {
+  bool contact = false;
+  Eigen::Vector4d normal = Eigen::Vector4d::Zero();   ///< C-surface normal N
+  Eigen::Vector4d tangent = Eigen::Vector4d::Zero();  ///< tangent T toward the goal
+  double force_error = 0.0;   ///< [N]
+  double torque_error = 0.0;  ///< [N*m]
+  uint32_t cases = 0;         ///< strategy-specific flags
+};
+
 class Strategy {
  public:
   virtual ~Strategy() = default;
   virtual const char* name() const = 0;
   virtual void start(const Measurement& m) = 0;
   virtual StepResult step(const Measurement& m) = 0;
+  /// Fills `out` and returns true if the strategy estimates N and T. Never allocates.
+  virtual bool estimate(ControlEstimate& out) const {
+    (void)out;
+    return false;
+  }
 };
 
 /// Names accepted by make_strategy.

@@ -6,6 +6,8 @@
 #include <ctime>
 #include <string>
 
+#include "cell/core/config.hpp"
+
 namespace cell {
 
 /// CLOCK_REALTIME now [ns]: the stamp carried by samples (comparable across hosts).
@@ -39,7 +41,16 @@ struct RealtimeOptions {
   int fifo_priority = 0;   ///< SCHED_FIFO priority 1..99, 0 = keep the default scheduler
   bool lock_memory = false;///< mlockall(MCL_CURRENT | MCL_FUTURE)
   int cpu = -1;            ///< pin the calling thread to this CPU, -1 = any
+  bool enforce = true;     ///< a requested option that cannot be applied stops the service
 };
+
+/// Reads the optional `realtime` mapping of a service's section (keys fifo_priority
+/// 0..99, lock_memory, cpu -1..1023); all off when absent. @throw ConfigError
+RealtimeOptions realtime_options_from_config(const ConfigNode& service_section);
+
+/// Applies `o` and logs the result; throws std::runtime_error if an option failed and
+/// `o.enforce` is set, else logs a warning.
+void apply_realtime_or_throw(const RealtimeOptions& o);
 
 /// Applies the options to the calling thread/process. Returns an empty string on
 /// success or a message naming what failed (the caller decides whether that is fatal).

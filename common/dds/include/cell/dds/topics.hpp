@@ -19,6 +19,7 @@ inline constexpr const char* kRobotState = "cell/robot/state";
 inline constexpr const char* kRobotCommand = "cell/robot/command";
 inline constexpr const char* kTaskRequest = "cell/task/request";
 inline constexpr const char* kTaskStatus = "cell/task/status";
+inline constexpr const char* kControlState = "cell/control/state";
 }  // namespace cell::topics
 
 namespace cell::qos {
