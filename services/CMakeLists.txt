@@ -23,3 +23,9 @@ target_link_libraries(cellctl PRIVATE cell::control cell::dds)
 
 cell_service(cell-calibrate cell-calibrate/main.cpp)
 target_link_libraries(cell-calibrate PRIVATE cell::calibration)
+
+cell_service(cell-learn cell-learn/main.cpp)
+target_link_libraries(cell-learn PRIVATE cell::learning cell::dds)
+
+cell_service(cell-bench cell-bench/main.cpp)
+target_link_libraries(cell-bench PRIVATE cell::dds)

@@ -65,3 +65,10 @@ force:
       gain_xy: 0.002
       gain_z: 0.0001
       max_speed: 0.01
+
+learn:
+  directory: runs                    # relative: under $STATE_DIRECTORY (systemd) or the working directory
+  force_max: 1.0                     # [N] samples with |F| <= force_max are control points...
+  torque_max: 0.05                   # [N*m] ... and |Mz| <= torque_max
+  min_dt: 0.5                        # [s] minimum time between two control points
+  sync_period: 0.05                  # [s] fsync period of the recordings: at most this much is at risk

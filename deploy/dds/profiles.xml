@@ -12,10 +12,15 @@
       <transport_descriptor>
         <transport_id>shm</transport_id>
         <type>SHM</type>
+        <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>udp_loopback</transport_id>
         <type>UDPv4</type>
+        <!-- the loopback interface has no multicast: discovery is unicast to the initial
+             peer below, on the ports of participant ids 0..31 (the default 4 is too few
+             for a cell of six or more processes plus tools) -->
+        <maxInitialPeersRange>32</maxInitialPeersRange>
         <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
       </transport_descriptor>
     </transport_descriptors>

@@ -14,6 +14,7 @@
 #include "cell/control/force_config.hpp"
 #include "cell/control/strategy.hpp"
 #include "cell/control/task_supervisor.hpp"
+#include "cell/learning/reference_trajectory.hpp"
 #include "cell/core/config.hpp"
 #include "cell/core/log.hpp"
 #include "cell/core/periodic.hpp"
@@ -40,7 +41,8 @@ class ForceService {
         requests_(p, topics::kTaskRequest, qos::kRequestReader),
         commands_(p, topics::kRobotCommand, qos::kCommandWriter),
         status_writer_(p, topics::kTaskStatus, qos::kStatusWriter),
-        control_writer_(p, topics::kControlState, qos::kStreamWriter) {
+        control_writer_(p, topics::kControlState, qos::kStreamWriter),
+        trajectories_(p, topics::kTrajectory, qos::kStatusReader) {
     status_.state(msg::TASK_IDLE);
     publish_status();
   }
@@ -55,6 +57,7 @@ class ForceService {
         wrench_rx_realtime_ns_ = realtime_ns();
       }
       if (states_.take_latest(state_) > 0) state_rx_ns_ = now;
+      while (trajectories_.take(trajectory_msg_)) on_trajectory();
       while (requests_.take(request_)) handle_request(now);
       if (supervisor_) {
         if (got_wrench) control_cycle(now);
@@ -103,7 +106,7 @@ class ForceService {
     try {
       auto it = config_.defaults.find(strategy);
       s = control::make_strategy(strategy, it == config_.defaults.end() ? control::NamedValues{} : it->second,
-                                 params, "task " + std::to_string(r.task_id()) + " (" + strategy + ")");
+                                 params, "task " + std::to_string(r.task_id()) + " (" + strategy + ")", inputs_);
     } catch (const control::ParameterError& e) {
       return reject(r, e.what());
     }
@@ -193,6 +196,26 @@ class ForceService {
     command_ns_ = monotonic_ns();
   }
 
+  // The latest reference trajectory from cell-learn, for "follow" tasks.
+  void on_trajectory() {
+    std::vector<learning::ControlPoint> points;
+    for (const auto& p : trajectory_msg_.points()) {
+      learning::ControlPoint c;
+      c.t = p.t();
+      for (int i = 0; i < 4; ++i) c.pose(i) = p.pose()[i];
+      points.push_back(c);
+    }
+    try {
+      inputs_.reference = std::make_shared<const learning::ReferenceTrajectory>(
+          learning::ReferenceTrajectory::from_control_points(std::move(points), trajectory_msg_.degree()));
+      log_info("reference trajectory " + std::to_string(trajectory_msg_.trajectory_id()) + " received (" +
+               std::to_string(trajectory_msg_.points().size()) + " control points, from task " +
+               std::to_string(trajectory_msg_.source_task_id()) + ")");
+    } catch (const learning::LearningError& e) {
+      log_warn(std::string("reference trajectory rejected: ") + e.what());
+    }
+  }
+
   void publish_control_state(const control::Measurement& m, const control::Command& c, int64_t received_ns,
                              int64_t compute_ns) {
     control_.header().seq(command_seq_);
@@ -260,6 +283,9 @@ class ForceService {
   cell::dds::Writer<msg::TaskStatusPubSubType> status_writer_;
   cell::dds::Writer<msg::ControlStatePubSubType> control_writer_;
   msg::ControlState control_;
+  cell::dds::Reader<msg::ReferenceTrajectoryPubSubType> trajectories_;
+  msg::ReferenceTrajectory trajectory_msg_;
+  control::StrategyInputs inputs_;
   control::ControlEstimate estimate_;
   msg::Wrench wrench_;
   msg::RobotState state_;

@@ -10,6 +10,15 @@
 //   cellctl [--domain N] wait-ready [--timeout S]
 //       waits until the robot state and a tared, unflagged wrench are on the wire
 //   cellctl strategies               lists the strategies and their parameters
+//
+// Introspection (types from the wire, never from the generated headers; see
+// common/introspection):
+//   cellctl topics [--wait S]        participants, topics, type names, writers/readers
+//   cellctl echo TOPIC [--count N] [--wait S]      samples as readable text
+//   cellctl rate TOPIC [--duration S] [--wait S]   samples/s, inter-arrival statistics
+//   cellctl latency TOPIC [--duration S] [--wait S] reception - header.stamp_ns
+//   cellctl record FILE.sqlite [--topics a,b] [--duration S] [--wait S]
+//   cellctl play FILE.sqlite [--rate X] [--topics a,b] [--loop] [--wait S]
 
 #include <unistd.h>
 
@@ -30,6 +39,8 @@
 #include "cell/dds/participant.hpp"
 #include "cell/dds/topics.hpp"
 #include "cellPubSubTypes.h"
+#include "cellTypeObject.h"
+#include "introspect.hpp"
 
 using namespace cell;
 
@@ -43,6 +54,12 @@ const char* kUsage =
     "  state\n"
     "  wait-ready [--timeout S]\n"
     "  strategies\n"
+    "  topics [--wait S]\n"
+    "  echo TOPIC [--count N] [--wait S]\n"
+    "  rate TOPIC [--duration S] [--wait S]\n"
+    "  latency TOPIC [--duration S] [--wait S]\n"
+    "  record FILE.sqlite [--topics A,B,...] [--duration S] [--wait S]\n"
+    "  play FILE.sqlite [--rate X] [--topics A,B,...] [--loop] [--wait S]\n"
     "the domain defaults to $CELL_DOMAIN or 0";
 
 struct Options {
@@ -325,6 +342,11 @@ int main(int argc, char** argv) {
     if (o.command == "state") return cmd_state(o);
     if (o.command == "wait-ready") return cmd_wait_ready(o);
     if (o.command == "strategies") return cmd_strategies();
+    if (is_introspection_command(o.command)) {
+      IntrospectionArgs a{o.domain, o.profiles.empty() ? cell::dds::default_profiles_path() : o.profiles, o.command,
+                          o.rest, [] { registercellTypes(); }};
+      return run_introspection(a);
+    }
     usage_error("unknown command '" + o.command + "'");
   } catch (const std::exception& e) {
     std::cerr << "cellctl: " << e.what() << std::endl;

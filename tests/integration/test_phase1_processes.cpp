@@ -27,7 +27,7 @@ class Phase1Processes : public ::testing::Test {
     procs_ = std::make_unique<test::CellProcesses>(CELL_SERVICES_DIR, CELL_CONFIG_FILE, test_log_dir());
     procs_->start_all(kServices);
     client_ = std::make_unique<test::CellClient>(procs_->domain());
-    ASSERT_TRUE(client_->wait_ready(30s)) << "cell not ready; logs in " << test_log_dir();
+    ASSERT_TRUE(client_->wait_ready(30s)) << "cell not ready:" << client_->not_ready() << " logs in " << test_log_dir();
   }
   void TearDown() override {
     client_.reset();

@@ -18,3 +18,19 @@ add_test(NAME test_phase1_outcomes COMMAND test_phase1_outcomes)
 # the harness as a tool: prints outcomes per offset, peaks, speed, optional traces
 add_executable(phase1_tune phase1_tune.cpp)
 target_link_libraries(phase1_tune PRIVATE cell_sim_harness cell::warnings)
+
+# the cell in one process (cell::evaluation): Phase 1 with the real strategies and config
+add_executable(test_in_process_cell test_in_process_cell.cpp)
+target_link_libraries(test_in_process_cell PRIVATE cell::evaluation GTest::gtest_main cell::warnings)
+target_compile_definitions(test_in_process_cell PRIVATE
+  CELL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config")
+add_test(NAME test_in_process_cell COMMAND test_in_process_cell)
+
+# Phase 2 (filter into the manifold's curved passage): c-surface vs the two hybrids;
+# writes phase2_<strategy>.csv traces into this build directory
+add_executable(test_phase2 test_phase2.cpp)
+target_link_libraries(test_phase2 PRIVATE cell::evaluation GTest::gtest_main cell::warnings)
+target_compile_definitions(test_phase2 PRIVATE
+  CELL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config"
+  CELL_TRACE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_test(NAME test_phase2 COMMAND test_phase2)

@@ -146,8 +146,12 @@ class CellClient {
       if (robot && sensor && force && requests_.matched() > 0) return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
+    not_ready_ = std::string(robot ? "" : " no robot state;") + (sensor ? "" : " no unflagged wrench;") +
+                 (force ? "" : " no task status;") + (requests_.matched() > 0 ? "" : " cell-force not matched;");
     return false;
   }
+  /// What wait_ready missed, if it failed.
+  const std::string& not_ready() const { return not_ready_; }
 
   /// Sends a task request and returns its id.
   uint32_t start_task(const std::string& strategy, const std::vector<std::pair<std::string, double>>& params) {
@@ -214,6 +218,7 @@ class CellClient {
   msg::RobotState state_;
   msg::Wrench wrench_;
   uint32_t next_id_ = 0;
+  std::string not_ready_;
 };
 
 }  // namespace cell::test

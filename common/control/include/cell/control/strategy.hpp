@@ -18,6 +18,10 @@
 #include "cell/control/parameters.hpp"
 #include "cell/kinematics/scara.hpp"
 
+namespace cell::learning {
+class ReferenceTrajectory;
+}
+
 namespace cell::control {
 
 /// What a strategy sees each cycle. Frames: robot base frame, SI units.
@@ -85,8 +89,14 @@ const std::vector<std::string>& strategy_names();
 /// The parameters of a strategy (for validation of configuration and for help text).
 /// @throw ParameterError for an unknown name
 const ParameterSpecs& strategy_parameters(const std::string& name);
+/// What some strategies need beyond their parameters.
+struct StrategyInputs {
+  std::shared_ptr<const learning::ReferenceTrajectory> reference;  ///< for "follow"
+};
+
 /// @throw ParameterError naming an unknown strategy or a bad parameter
 std::unique_ptr<Strategy> make_strategy(const std::string& name, const NamedValues& defaults,
-                                        const NamedValues& request, const std::string& context);
+                                        const NamedValues& request, const std::string& context,
+                                        const StrategyInputs& inputs = {});
 
 }  // namespace cell::control

@@ -20,6 +20,9 @@ inline constexpr const char* kRobotCommand = "cell/robot/command";
 inline constexpr const char* kTaskRequest = "cell/task/request";
 inline constexpr const char* kTaskStatus = "cell/task/status";
 inline constexpr const char* kControlState = "cell/control/state";
+inline constexpr const char* kTrajectory = "cell/learning/trajectory";
+inline constexpr const char* kLearnRequest = "cell/learning/request";
+inline constexpr const char* kLearnStatus = "cell/learning/status";
 }  // namespace cell::topics
 
 namespace cell::qos {

@@ -1,0 +1,1282 @@
+// cell-bench: the performance benchmark of the cell (issue 7). A program, not a test.
+//
+// For each transport (shm: deploy/dds/profiles.xml as is; udp: the same profiles with the
+// shared-memory transport removed and data sharing off, UDPv4 on the loopback only) it
+//   1. measures the floors: a bare Fast DDS ping-pong between this process and a copy of
+//      it (--pingpong-peer) with the cell's own sample types and QoS profiles (a Wrench
+//      with stream_writer/stream_reader out, a MotionCommand with command_writer/
+//      command_reader back), at 1 kHz: the one-hop and the two-hop (round trip) latency;
+//   2. starts the real services (cell-sim, cell-sensor, cell-motion, cell-force) on a
+//      private domain, runs tasks (move up, then active compliance pressing on the pins
+//      for settle_time) until enough commands that answer a wrench were applied, and
+//      measures from the wire meanwhile:
+//        end to end  Wrench.header.stamp_ns (measured in cell-sim) -> RobotState.
+//                    command_applied_ns of the command that answered it (matched by the
+//                    command's seq: RobotState.last_command_seq = ControlState.header.seq)
+//        hops        sensor->controller  ControlState.wrench_received_ns - wrench_stamp_ns
+//                    controller compute  ControlState.compute_ns
+//                    controller->motion  command_applied_ns - ControlState.header.stamp_ns
+//        loops       |period - 1 ms| of cell/sim/joint_state stamps (sim), cell/robot/state
+//                    stamps (motion), and of the arrival of cell/sensor/wrench here (sensor:
+//                    its stamps are cell-sim's), cycles more than 1 ms late counted apart
+//        CPU         utime + stime of each service over the window (/proc/PID/stat)
+//      and, at the same time, cyclictest under that load (for the record);
+// and once per run the machine's wake-up jitter at 1 kHz with cyclictest (rt-tests), idle.
+// Every figure is printed with its ratio to its floor; --json prints them as one object.
+//
+// Each transport runs in a forked child (Fast DDS loads XML profiles once per process, so
+// two profile files with the same names cannot be used by one process); the parent never
+// touches DDS. Every process started is stopped (SIGTERM, then SIGKILL after 5 s), also on
+// SIGINT/SIGTERM or an error; children get PR_SET_PDEATHSIG so that they never outlive us.
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
+#include <sys/utsname.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+#include "cell/core/periodic.hpp"
+#include "cell/core/process.hpp"
+#include "cell/dds/participant.hpp"
+#include "cell/dds/topics.hpp"
+#include "cellPubSubTypes.h"
+
+extern char** environ;
+
+using namespace cell;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kUsage =
+    "usage: cell-bench [options]\n"
+    "  --transports LIST     comma-separated, of shm, udp (default shm,udp)\n"
+    "  --samples N           answered wrench samples to collect per transport (default 10000)\n"
+    "  --pingpong N          ping-pong round trips per transport (default 10000)\n"
+    "  --cyclictest-loops N  1 kHz wake-ups measured by cyclictest (default 10000)\n"
+    "  --settle-time S       active-compliance pressing time per task [s] (default 10)\n"
+    "  --config FILE         cell configuration (default deploy/config/cell-sim.yaml)\n"
+    "  --profiles FILE       DDS profiles of the shm run (default deploy/dds/profiles.xml)\n"
+    "  --services DIR        where the service executables are (default: this program's dir)\n"
+    "  --out DIR             logs, derived profiles, samples (default out/bench)\n"
+    "  --png FILE            latency histogram (needs /usr/bin/python3 with matplotlib)\n"
+    "  --plotter FILE        the plotting helper (default scripts/bench_plot.py)\n"
+    "  --no-loaded-cyclictest  do not run cyclictest alongside the cell\n"
+    "  --json                print every figure as one JSON object on stdout (table on stderr)\n"
+    "exit code: 0 measured (targets met or not), 1 measurement failed, 2 usage";
+
+constexpr int64_t kPeriodNs = 1000000;  // every loop of the cell runs at 1 kHz
+constexpr int64_t kLateNs = 1000000;    // a cycle more than 1 ms late is counted apart
+
+// =======================================================================================
+// figures: an ordered list of (dotted key, value), passed from the per-transport child to
+// the parent through a text file, printed as a table and as JSON
+
+using Figures = std::vector<std::pair<std::string, double>>;
+
+double get(const Figures& f, const std::string& key, double fallback = NAN) {
+  for (const auto& [k, v] : f)
+    if (k == key) return v;
+  return fallback;
+}
+
+void write_figures(const Figures& f, const std::string& path) {
+  std::ofstream out(path);
+  out.precision(17);
+  for (const auto& [k, v] : f) out << k << ' ' << v << '\n';
+}
+
+Figures read_figures(const std::string& path) {
+  Figures f;
+  std::ifstream in(path);
+  std::string k, v;
+  while (in >> k >> v) f.emplace_back(k, std::strtod(v.c_str(), nullptr));
+  return f;
+}
+
+struct Stats {
+  size_t n = 0;
+  double p50 = NAN, p90 = NAN, p99 = NAN, p999 = NAN, max = NAN, min = NAN, mean = NAN;
+};
+
+/// Percentiles (nearest rank) of `v` [any unit]; sorts a copy.
+Stats stats_of(std::vector<double> v) {
+  Stats s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) {
+    size_t i = static_cast<size_t>(std::ceil(q * double(v.size()))) ;
+    return v[std::min(v.size() - 1, i == 0 ? 0 : i - 1)];
+  };
+  s.p50 = at(0.5);
+  s.p90 = at(0.9);
+  s.p99 = at(0.99);
+  s.p999 = at(0.999);
+  s.max = v.back();
+  s.min = v.front();
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean = sum / double(v.size());
+  return s;
+}
+
+void add_stats(Figures& f, const std::string& key, const Stats& s) {
+  f.emplace_back(key + ".n", double(s.n));
+  f.emplace_back(key + ".p50_us", s.p50);
+  f.emplace_back(key + ".p90_us", s.p90);
+  f.emplace_back(key + ".p99_us", s.p99);
+  f.emplace_back(key + ".p99.9_us", s.p999);
+  f.emplace_back(key + ".max_us", s.max);
+  f.emplace_back(key + ".mean_us", s.mean);
+}
+
+// =======================================================================================
+// processes
+
+/// A child process started by fork + exec, its output appended to a log file. Stopped by
+/// SIGTERM (then SIGKILL after `grace`) when stopped or destroyed.
+class Child {
+ public:
+  Child() = default;
+  Child(const std::string& name, const std::vector<std::string>& argv, const std::vector<std::string>& env_set,
+        const std::string& log)
+      : name_(name) {
+    // everything exec needs is built before fork: only async-signal-safe calls after it
+    std::vector<std::string> env;
+    for (char** e = environ; *e; ++e) {
+      std::string v = *e;
+      bool overridden = false;
+      for (const auto& s : env_set)
+        if (v.compare(0, s.find('=') + 1, s, 0, s.find('=') + 1) == 0) overridden = true;
+      if (!overridden) env.push_back(v);
+    }
+    env.insert(env.end(), env_set.begin(), env_set.end());
+    std::vector<char*> envp, args;
+    for (auto& v : env) envp.push_back(v.data());
+    envp.push_back(nullptr);
+    std::vector<std::string> a = argv;
+    for (auto& v : a) args.push_back(v.data());
+    args.push_back(nullptr);
+    const pid_t parent = getpid();
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd < 0) throw std::runtime_error("cannot write " + log + ": " + std::strerror(errno));
+    pid_ = fork();
+    if (pid_ < 0) {
+      close(fd);
+      throw std::runtime_error("fork failed: " + std::string(std::strerror(errno)));
+    }
+    if (pid_ == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (getppid() != parent) _exit(127);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      execve(args[0], args.data(), envp.data());
+      _exit(127);
+    }
+    close(fd);
+  }
+  ~Child() { stop(); }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  Child(Child&& o) noexcept : name_(std::move(o.name_)), pid_(o.pid_), status_(o.status_) { o.pid_ = -1; }
+
+  pid_t pid() const { return pid_; }
+  const std::string& name() const { return name_; }
+  bool running() {
+    if (pid_ <= 0) return false;
+    int st = 0;
+    const pid_t r = waitpid(pid_, &st, WNOHANG);
+    if (r == 0) return true;
+    status_ = st;
+    pid_ = -1;
+    return false;
+  }
+  void signal(int sig) {
+    if (pid_ > 0) kill(pid_, sig);
+  }
+  /// Sends `sig`, waits up to `grace`, then SIGKILL. Returns the wait status.
+  int stop(int sig = SIGTERM, std::chrono::milliseconds grace = std::chrono::seconds(5)) {
+    if (pid_ <= 0) return status_;
+    kill(pid_, sig);
+    const auto until = std::chrono::steady_clock::now() + grace;
+    int st = 0;
+    while (waitpid(pid_, &st, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > until) {
+        kill(pid_, SIGKILL);
+        waitpid(pid_, &st, 0);
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    pid_ = -1;
+    status_ = st;
+    return st;
+  }
+  /// Waits for the process to end by itself. Returns the wait status.
+  int wait() {
+    if (pid_ <= 0) return status_;
+    int st = 0;
+    while (waitpid(pid_, &st, 0) < 0 && errno == EINTR) {
+      if (stop_requested()) kill(pid_, SIGINT);
+    }
+    pid_ = -1;
+    status_ = st;
+    return st;
+  }
+
+ private:
+  std::string name_;
+  pid_t pid_ = -1;
+  int status_ = 0;
+};
+
+/// utime + stime of `pid` [s], NaN if it cannot be read.
+double cpu_seconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(in, line)) return NAN;
+  const auto close_paren = line.rfind(')');
+  if (close_paren == std::string::npos) return NAN;
+  std::istringstream rest(line.substr(close_paren + 2));
+  std::string field;
+  unsigned long long utime = 0, stime = 0;
+  // fields after the comm: state(3) ppid(4) ... utime(14) stime(15)
+  for (int i = 3; i <= 15 && rest >> field; ++i) {
+    if (i == 14) utime = std::strtoull(field.c_str(), nullptr, 10);
+    if (i == 15) stime = std::strtoull(field.c_str(), nullptr, 10);
+  }
+  return double(utime + stime) / double(sysconf(_SC_CLK_TCK));
+}
+
+/// The 1-minute load average (other work on the machine shows here), NaN if unreadable.
+double loadavg_1min() {
+  std::ifstream in("/proc/loadavg");
+  double v = NAN;
+  in >> v;
+  return v;
+}
+
+std::string self_exe() {
+  std::error_code ec;
+  auto p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : p.string();
+}
+
+/// The repository root: the first ancestor of `from` that holds deploy/dds/profiles.xml.
+std::string find_root(const fs::path& from) {
+  for (fs::path p = from; !p.empty() && p != p.root_path(); p = p.parent_path())
+    if (fs::exists(p / "deploy" / "dds" / "profiles.xml")) return p.string();
+  return {};
+}
+
+std::string find_in_path(const std::string& exe) {
+  const char* path = std::getenv("PATH");
+  std::string dirs = std::string(path ? path : "") + ":/usr/sbin:/usr/bin:/sbin:/bin";
+  std::istringstream in(dirs);
+  std::string d;
+  while (std::getline(in, d, ':'))
+    if (!d.empty() && access((d + "/" + exe).c_str(), X_OK) == 0) return d + "/" + exe;
+  return {};
+}
+
+// =======================================================================================
+// cyclictest
+
+struct Cyclictest {
+  bool ok = false;
+  std::string error;
+  Stats lateness;  // [us] wake-up latency with respect to the deadline
+  uint64_t late_1ms = 0, overflows = 0;
+};
+
+/// Parses cyclictest's histogram output (-h): "NNNNNN CCCCCC" lines [us, count].
+Cyclictest parse_cyclictest(const std::string& path) {
+  Cyclictest c;
+  std::ifstream in(path);
+  std::string line;
+  std::vector<double> v;
+  double max_reported = NAN;
+  while (std::getline(in, line)) {
+    if (line.rfind("# Max Latencies:", 0) == 0) max_reported = std::strtod(line.c_str() + 16, nullptr);
+    if (line.rfind("# Histogram Overflows:", 0) == 0)
+      c.overflows = std::strtoull(line.c_str() + 22, nullptr, 10);
+    if (line.empty() || line[0] == '#') continue;
+    unsigned long us = 0, count = 0;
+    if (std::sscanf(line.c_str(), "%lu %lu", &us, &count) != 2) continue;
+    for (unsigned long i = 0; i < count; ++i) v.push_back(double(us));
+    if (us > 1000) c.late_1ms += count;
+  }
+  for (uint64_t i = 0; i < c.overflows; ++i) v.push_back(std::isnan(max_reported) ? 1e9 : max_reported);
+  c.late_1ms += c.overflows;
+  c.lateness = stats_of(v);
+  if (!std::isnan(max_reported)) c.lateness.max = max_reported;
+  c.ok = c.lateness.n > 0;
+  if (!c.ok) c.error = "no histogram in " + path;
+  return c;
+}
+
+std::vector<std::string> cyclictest_args(const std::string& exe, long loops) {
+  // SCHED_OTHER (no -p), like the services by default; one thread; 1 kHz; histogram to 20 ms
+  return {exe, "-q", "-t1", "-i1000", "-l", std::to_string(loops), "-h", "20000"};
+}
+
+void add_cyclictest(Figures& f, const std::string& key, const Cyclictest& c) {
+  f.emplace_back(key + ".n", double(c.lateness.n));
+  f.emplace_back(key + ".p50_us", c.lateness.p50);
+  f.emplace_back(key + ".p99_us", c.lateness.p99);
+  f.emplace_back(key + ".max_us", c.lateness.max);
+  f.emplace_back(key + ".late_1ms", double(c.late_1ms));
+}
+
+// =======================================================================================
+// profiles
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// From the cell's profiles: drop every SHM transport descriptor and its use, and switch
+/// data sharing off on every writer and reader, so that all data goes through UDPv4 on
+/// the loopback interface.
+std::string udp_profiles(std::string xml) {
+  std::vector<std::string> shm_ids;
+  for (size_t pos = 0; (pos = xml.find("<transport_descriptor>", pos)) != std::string::npos;) {
+    const size_t end = xml.find("</transport_descriptor>", pos);
+    if (end == std::string::npos) break;
+    const size_t stop = end + std::strlen("</transport_descriptor>");
+    const std::string block = xml.substr(pos, stop - pos);
+    if (block.find("<type>SHM</type>") != std::string::npos) {
+      const size_t a = block.find("<transport_id>") + std::strlen("<transport_id>");
+      shm_ids.push_back(block.substr(a, block.find("</transport_id>") - a));
+      size_t line = xml.rfind('\n', pos);
+      line = line == std::string::npos ? pos : line;
+      xml.erase(line, stop - line);
+      pos = line;
+    } else {
+      pos = stop;
+    }
+  }
+  for (const auto& id : shm_ids) {
+    const std::string use = "<transport_id>" + id + "</transport_id>";
+    for (size_t p; (p = xml.find(use)) != std::string::npos;) {
+      size_t line = xml.rfind('\n', p);
+      line = line == std::string::npos ? p : line;
+      xml.erase(line, p + use.size() - line);
+    }
+  }
+  const std::string ds = "<data_sharing><kind>OFF</kind></data_sharing>";
+  for (const char* kind : {"data_writer", "data_reader"}) {
+    const std::string open = std::string("<") + kind + " ";
+    const std::string close = std::string("</") + kind + ">";
+    for (size_t pos = 0; (pos = xml.find(open, pos)) != std::string::npos;) {
+      const size_t end = xml.find(close, pos);
+      if (end == std::string::npos) break;
+      const size_t q = xml.rfind("</qos>", end);
+      if (q != std::string::npos && q > pos && xml.substr(pos, end - pos).find("data_sharing") == std::string::npos)
+        xml.insert(q, "  " + ds + "\n      ");
+      pos = xml.find(close, pos) + close.size();
+    }
+  }
+  const std::string note =
+      "<!-- generated by cell-bench from the cell's profiles: shared-memory transport removed,\n"
+      "     data sharing off; everything goes through UDPv4 on 127.0.0.1 -->\n";
+  const size_t root = xml.find("<dds");
+  xml.insert(root == std::string::npos ? 0 : root, note);
+  return xml;
+}
+
+// =======================================================================================
+// ping-pong
+
+constexpr const char* kPingTopic = "bench/ping";  // Wrench, stream profiles
+constexpr const char* kPongTopic = "bench/pong";  // MotionCommand, command profiles
+
+/// --pingpong-peer: answers every ping at once with a pong carrying the ping's seq, the
+/// moment it took it (header.stamp_ns) and how long it took to answer (pose[0], ns).
+int run_peer(int domain, const std::string& profiles) {
+  cell::dds::Participant p(domain, "cell-bench-peer", profiles);
+  cell::dds::Reader<msg::WrenchPubSubType> pings(p, kPingTopic, qos::kStreamReader);
+  cell::dds::Writer<msg::MotionCommandPubSubType> pongs(p, kPongTopic, qos::kCommandWriter);
+  msg::Wrench ping;
+  msg::MotionCommand pong;
+  uint64_t seq = 0;
+  while (!stop_requested() && getppid() != 1) {
+    if (!pings.wait(std::chrono::milliseconds(100))) continue;
+    while (pings.take(ping)) {
+      const int64_t rx = realtime_ns();
+      pong.header().seq(++seq);
+      pong.answers_wrench_seq(ping.header().seq());
+      pong.header().stamp_ns(rx);
+      pong.kind(msg::COMMAND_TWIST);
+      pong.pose()[0] = double(realtime_ns() - rx);
+      pongs.write(pong);
+    }
+  }
+  return 0;
+}
+
+struct PingPong {
+  std::vector<double> one_hop, back_hop, two_hop;  // [us]
+  uint64_t lost = 0;
+  std::string error;
+};
+
+PingPong ping_pong(cell::dds::Participant& p, const std::string& exe, const std::string& profiles, int count,
+                   const std::string& log) {
+  PingPong r;
+  cell::dds::Writer<msg::WrenchPubSubType> pings(p, kPingTopic, qos::kStreamWriter);
+  cell::dds::Reader<msg::MotionCommandPubSubType> pongs(p, kPongTopic, qos::kCommandReader);
+  Child peer("pingpong-peer",
+             {exe, "--pingpong-peer", "--domain", std::to_string(p.domain()), "--profiles", profiles}, {}, log);
+  msg::Wrench ping;
+  msg::MotionCommand pong;
+  uint64_t seq = 0;
+  PeriodicTimer timer(kPeriodNs);
+  // one exchange: true if its pong came back within 20 ms
+  auto exchange = [&](bool record) {
+    ping.header().seq(++seq);
+    const int64_t sent = realtime_ns();
+    ping.header().stamp_ns(sent);
+    pings.write(ping);
+    const int64_t until = monotonic_ns() + 20 * kPeriodNs;
+    while (monotonic_ns() < until) {
+      if (!pongs.wait(std::chrono::milliseconds(20))) continue;
+      while (pongs.take(pong)) {
+        if (pong.answers_wrench_seq() != seq) continue;
+        const int64_t back = realtime_ns();
+        if (record) {
+          r.one_hop.push_back(double(pong.header().stamp_ns() - sent) * 1e-3);
+          r.back_hop.push_back(double(back - pong.header().stamp_ns() - int64_t(pong.pose()[0])) * 1e-3);
+          r.two_hop.push_back(double(back - sent) * 1e-3);
+        }
+        return true;
+      }
+    }
+    return false;
+  };
+  // warm up: until 200 exchanges in a row came back (discovery done both ways)
+  int in_a_row = 0;
+  const int64_t give_up = monotonic_ns() + 20000 * kPeriodNs;
+  while (in_a_row < 200 && !stop_requested()) {
+    if (monotonic_ns() > give_up || !peer.running()) {
+      r.error = "ping-pong peer not answering (see " + log + ")";
+      return r;
+    }
+    if (pings.matched() == 0 || pongs.matched() == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      continue;
+    }
+    timer.wait();
+    in_a_row = exchange(false) ? in_a_row + 1 : 0;
+  }
+  r.one_hop.reserve(size_t(count));
+  r.back_hop.reserve(size_t(count));
+  r.two_hop.reserve(size_t(count));
+  for (int i = 0; i < count && !stop_requested(); ++i) {
+    timer.wait();
+    if (!exchange(true)) ++r.lost;
+  }
+  peer.stop();
+  return r;
+}
+
+// =======================================================================================
+// recording the cell from the wire
+
+struct WrenchRec { uint64_t seq; int64_t stamp, rx_mono; };
+struct StateRec { uint64_t seq; int64_t stamp; uint64_t command_seq, answered; int64_t applied; };
+struct ControlRec { uint64_t seq; int64_t stamp; uint64_t wrench_seq; int64_t wrench_stamp, wrench_rx, compute; };
+struct JointRec { uint64_t seq; int64_t stamp; };
+
+/// Takes every sample in the DDS listener thread and hands it to `on_sample`.
+template <class PST>
+class Recorder : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Sample = typename PST::type;
+  explicit Recorder(std::function<void(const Sample&)> f) : on_sample_(std::move(f)) {}
+  void on_data_available(eprosima::fastdds::dds::DataReader* r) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    eprosima::fastdds::dds::SampleInfo info;
+    while (r->take_next_sample(&sample_, &info) == cell::dds::kOk)
+      if (info.valid_data) on_sample_(sample_);
+  }
+  std::mutex& mutex() { return mutex_; }
+
+ private:
+  std::function<void(const Sample&)> on_sample_;
+  std::mutex mutex_;
+  Sample sample_;
+};
+
+struct Recording {
+  std::atomic<bool> on{false};
+  std::vector<WrenchRec> wrenches;
+  std::vector<StateRec> states;
+  std::vector<ControlRec> controls;
+  std::vector<JointRec> joints;
+  std::atomic<uint64_t> applied{0};  // commands applied by cell-motion while recording
+  std::atomic<bool> robot_ok{false}, sensor_ok{false};
+  uint64_t last_command_seq = 0;
+};
+
+/// Stats of |period - nominal| [us] over consecutive samples (a gap in seq, a sample this
+/// recorder missed, is skipped), and the count of periods more than 1 ms late.
+template <class Rec, class T>
+void add_loop(Figures& f, const std::string& key, const std::vector<Rec>& recs, T Rec::*time,
+              double floor_p99_us) {
+  std::vector<double> dev;
+  uint64_t late = 0, gaps = 0;
+  std::vector<double> on_time;
+  for (size_t i = 1; i < recs.size(); ++i) {
+    if (recs[i].seq != recs[i - 1].seq + 1) {
+      ++gaps;
+      continue;
+    }
+    const int64_t period = recs[i].*time - recs[i - 1].*time;
+    const double d = std::abs(double(period - kPeriodNs)) * 1e-3;
+    dev.push_back(d);
+    if (period - kPeriodNs > kLateNs) ++late;
+    else on_time.push_back(d);
+  }
+  const Stats s = stats_of(dev), ok = stats_of(on_time);
+  f.emplace_back(key + ".cycles", double(s.n));
+  f.emplace_back(key + ".p50_us", s.p50);
+  f.emplace_back(key + ".p99_us", s.p99);
+  f.emplace_back(key + ".max_us", s.max);
+  f.emplace_back(key + ".late_1ms", double(late));
+  f.emplace_back(key + ".p99_without_late_us", ok.p99);
+  f.emplace_back(key + ".missed_here", double(gaps));
+  f.emplace_back(key + ".ratio_p99", s.p99 / floor_p99_us);
+}
+
+struct TransportOptions {
+  std::string name, profiles, services_dir, config, out_dir, exe, cyclictest;
+  int samples = 10000, pingpong = 10000;
+  double settle_time = 10.0;
+  bool loaded_cyclictest = true;
+  double cyclictest_p99_us = NAN;  // the idle floor, measured by the parent
+};
+
+/// Sends a task to cell-force and waits for its end. Returns the final state.
+msg::TaskState run_task(cell::dds::Writer<msg::TaskRequestPubSubType>& requests,
+                        cell::dds::Reader<msg::TaskStatusPubSubType>& statuses, uint32_t id,
+                        const std::string& strategy, const std::vector<std::pair<std::string, double>>& params,
+                        std::string& reason) {
+  msg::TaskRequest r;
+  r.task_id(id);
+  r.action(msg::TASK_START);
+  r.strategy(strategy);
+  for (const auto& [n, v] : params) {
+    msg::Parameter p;
+    p.name(n);
+    p.value(v);
+    r.parameters().push_back(p);
+  }
+  requests.write(r);
+  msg::TaskStatus st;
+  const int64_t until = monotonic_ns() + 120000 * kPeriodNs;
+  while (monotonic_ns() < until) {
+    if (stop_requested()) {
+      msg::TaskRequest abort;
+      abort.task_id(id);
+      abort.action(msg::TASK_ABORT);
+      requests.write(abort);
+      requests.wait_acknowledged(std::chrono::milliseconds(500));
+      reason = "interrupted";
+      return msg::TASK_ABORTED;
+    }
+    statuses.wait(std::chrono::milliseconds(20));
+    while (statuses.take(st)) {
+      if (st.task_id() != id) continue;
+      if (st.state() != msg::TASK_RUNNING && st.state() != msg::TASK_IDLE) {
+        reason = st.reason().to_string();
+        return st.state();
+      }
+    }
+  }
+  reason = "no end of task within 120 s";
+  return msg::TASK_IDLE;
+}
+
+const char* state_name(msg::TaskState s) {
+  switch (s) {
+    case msg::TASK_IDLE: return "idle";
+    case msg::TASK_RUNNING: return "running";
+    case msg::TASK_SUCCEEDED: return "succeeded";
+    case msg::TASK_FAILED: return "failed";
+    case msg::TASK_ABORTED: return "aborted";
+    case msg::TASK_REJECTED: return "rejected";
+  }
+  return "?";
+}
+
+/// One transport, in the forked child: floors, the cell, the figures. Writes
+/// <out>/<name>.figures and <out>/<name>_latency.csv. Returns an exit code.
+int run_transport(const TransportOptions& o) {
+  const std::string dir = o.out_dir + "/" + o.name;
+  fs::create_directories(dir);
+  const int domain = 1 + (static_cast<int>(getpid()) * 7) % 200;
+  Figures f;
+  f.emplace_back("domain", domain);
+  std::cerr << "cell-bench [" << o.name << "] domain " << domain << ", profiles " << o.profiles << std::endl;
+
+  cell::dds::Participant participant(domain, "cell-bench", o.profiles);
+
+  // 1. the latency floor
+  std::cerr << "cell-bench [" << o.name << "] ping-pong, " << o.pingpong << " round trips at 1 kHz" << std::endl;
+  PingPong pp = ping_pong(participant, o.exe, o.profiles, o.pingpong, dir + "/pingpong-peer.log");
+  if (!pp.error.empty()) {
+    std::cerr << "cell-bench [" << o.name << "] " << pp.error << std::endl;
+    return 1;
+  }
+  if (stop_requested()) return 1;
+  const Stats one = stats_of(pp.one_hop), back = stats_of(pp.back_hop), two = stats_of(pp.two_hop);
+  add_stats(f, "floor.one_hop", one);
+  add_stats(f, "floor.back_hop", back);
+  add_stats(f, "floor.two_hop", two);
+  f.emplace_back("floor.lost", double(pp.lost));
+
+  // 2. the cell
+  Recording rec;
+  rec.wrenches.reserve(400000);
+  rec.states.reserve(400000);
+  rec.controls.reserve(400000);
+  rec.joints.reserve(400000);
+  Recorder<msg::WrenchPubSubType> wrench_rec([&rec](const msg::Wrench& w) {
+    if (w.flags() == 0) rec.sensor_ok = true;
+    if (rec.on) rec.wrenches.push_back({w.header().seq(), w.header().stamp_ns(), monotonic_ns()});
+  });
+  Recorder<msg::RobotStatePubSubType> state_rec([&rec](const msg::RobotState& s) {
+    if (s.mode() != msg::MODE_FAULT) rec.robot_ok = true;
+    if (!rec.on) return;
+    rec.states.push_back(
+        {s.header().seq(), s.header().stamp_ns(), s.last_command_seq(), s.answered_wrench_seq(), s.command_applied_ns()});
+    if (s.last_command_seq() != rec.last_command_seq && s.answered_wrench_seq() != 0) ++rec.applied;
+    rec.last_command_seq = s.last_command_seq();
+  });
+  Recorder<msg::ControlStatePubSubType> control_rec([&rec](const msg::ControlState& c) {
+    if (rec.on)
+      rec.controls.push_back({c.header().seq(), c.header().stamp_ns(), c.wrench_seq(), c.wrench_stamp_ns(),
+                              c.wrench_received_ns(), c.compute_ns()});
+  });
+  Recorder<msg::JointStatePubSubType> joint_rec([&rec](const msg::JointState& j) {
+    if (rec.on) rec.joints.push_back({j.header().seq(), j.header().stamp_ns()});
+  });
+  cell::dds::Reader<msg::WrenchPubSubType> wrenches(participant, topics::kWrench, qos::kStreamReader, &wrench_rec);
+  cell::dds::Reader<msg::RobotStatePubSubType> states(participant, topics::kRobotState, qos::kStreamReader, &state_rec);
+  cell::dds::Reader<msg::ControlStatePubSubType> controls(participant, topics::kControlState, qos::kStreamReader,
+                                                          &control_rec);
+  cell::dds::Reader<msg::JointStatePubSubType> joints(participant, topics::kSimJointState, qos::kStreamReader,
+                                                      &joint_rec);
+  cell::dds::Writer<msg::TaskRequestPubSubType> requests(participant, topics::kTaskRequest, qos::kRequestWriter);
+  cell::dds::Reader<msg::TaskStatusPubSubType> statuses(participant, topics::kTaskStatus, qos::kStatusReader);
+
+  std::vector<std::unique_ptr<Child>> services;
+  const std::vector<std::string> names = {"cell-sim", "cell-sensor", "cell-motion", "cell-force"};
+  for (const auto& n : names) {
+    std::cerr << "cell-bench [" << o.name << "] starting " << n << std::endl;
+    services.push_back(std::make_unique<Child>(
+        n, std::vector<std::string>{o.services_dir + "/" + n, "--profiles", o.profiles},
+        std::vector<std::string>{"CELL_DOMAIN=" + std::to_string(domain), "CELL_CONFIG=" + o.config,
+                                 "FASTDDS_DEFAULT_PROFILES_FILE=" + o.profiles},
+        dir + "/" + n + ".log"));
+  }
+  auto stop_services = [&services]() {
+    std::map<std::string, int> codes;
+    for (auto& s : services) s->signal(SIGTERM);
+    for (auto& s : services) codes[s->name()] = s->stop();
+    return codes;
+  };
+  // ready: robot state, a tared wrench, cell-force's status, and cell-force hears requests
+  {
+    const int64_t until = monotonic_ns() + 30000 * kPeriodNs;
+    msg::TaskStatus st;
+    bool force = false;
+    while (!(rec.robot_ok && rec.sensor_ok && force && requests.matched() > 0)) {
+      if (statuses.take_latest(st) > 0) force = true;
+      for (auto& s : services)
+        if (!s->running()) {
+          std::cerr << "cell-bench [" << o.name << "] " << s->name() << " exited; see " << dir << "/" << s->name()
+                    << ".log" << std::endl;
+          stop_services();
+          return 1;
+        }
+      if (monotonic_ns() > until || stop_requested()) {
+        std::cerr << "cell-bench [" << o.name << "] the cell is not ready within 30 s (logs in " << dir << ")"
+                  << std::endl;
+        stop_services();
+        return 1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+
+  // the window: tasks until enough applied commands answered a wrench
+  std::unique_ptr<Child> loaded;
+  if (o.loaded_cyclictest && !o.cyclictest.empty())
+    loaded = std::make_unique<Child>("cyclictest", cyclictest_args(o.cyclictest, 100000000),
+                                     std::vector<std::string>{}, dir + "/cyclictest-loaded.log");
+  std::map<std::string, double> cpu0;
+  for (auto& s : services) cpu0[s->name()] = cpu_seconds(s->pid());
+  const double self0 = cpu_seconds(getpid());
+  f.emplace_back("machine.loadavg_1min_at_start", loadavg_1min());
+  const int64_t t0 = monotonic_ns();
+  rec.on = true;
+  uint32_t task_id = static_cast<uint32_t>(getpid()) * 100u;
+  int tasks = 0, failed_tasks = 0;
+  bool ok = true;
+  while (rec.applied < uint64_t(o.samples) && !stop_requested()) {
+    if (tasks >= 40 || failed_tasks >= 4) {
+      std::cerr << "cell-bench [" << o.name << "] giving up after " << tasks << " tasks (" << failed_tasks
+                << " did not run as expected)" << std::endl;
+      ok = false;
+      break;
+    }
+    struct Step {
+      const char* strategy;
+      std::vector<std::pair<std::string, double>> params;
+    };
+    const std::vector<Step> steps = {
+        // up above the pins (a plug still pressed on them reads up to ~100 N: no contact check)
+        {"move", {{"x", 0.553}, {"y", 0.0}, {"z", 0.075}, {"theta", 0.0}, {"speed", 0.05}, {"contact_force", 500}}},
+        // down onto the pins and pressing at 100 N for settle_time: 1 kHz force control
+        {"active-compliance", {{"settle_time", o.settle_time}}},
+    };
+    for (const auto& s : steps) {
+      if (stop_requested() || rec.applied >= uint64_t(o.samples)) break;
+      std::string reason;
+      const msg::TaskState end = run_task(requests, statuses, ++task_id, s.strategy, s.params, reason);
+      ++tasks;
+      std::cerr << "cell-bench [" << o.name << "] task " << s.strategy << " " << state_name(end) << ": " << reason
+                << " (" << rec.applied.load() << " answered samples so far)" << std::endl;
+      if (end != msg::TASK_SUCCEEDED) ++failed_tasks;
+      if (end == msg::TASK_REJECTED || end == msg::TASK_IDLE) std::this_thread::sleep_for(std::chrono::seconds(1));
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the last states on the wire
+  rec.on = false;
+  const int64_t t1 = monotonic_ns();
+  const double window = double(t1 - t0) * 1e-9;
+  std::map<std::string, double> cpu;
+  for (auto& s : services) cpu[s->name()] = (cpu_seconds(s->pid()) - cpu0[s->name()]) / window;
+  const double self_cpu = (cpu_seconds(getpid()) - self0) / window;
+  f.emplace_back("machine.loadavg_1min_at_end", loadavg_1min());
+  Cyclictest under_load;
+  if (loaded) {
+    loaded->stop(SIGINT);  // cyclictest prints its histogram when interrupted
+    under_load = parse_cyclictest(dir + "/cyclictest-loaded.log");
+  }
+  bool all_alive = true;
+  for (auto& s : services)
+    if (!s->running()) {
+      std::cerr << "cell-bench [" << o.name << "] " << s->name() << " died during the run" << std::endl;
+      all_alive = false;
+    }
+  const auto codes = stop_services();
+  for (const auto& [n, st] : codes)
+    if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0))
+      std::cerr << "cell-bench [" << o.name << "] " << n << " did not stop cleanly (wait status " << st << ")"
+                << std::endl;
+  if (stop_requested()) return 1;
+
+  // the figures (listener threads are quiet now: the services are gone)
+  std::lock_guard<std::mutex> l1(wrench_rec.mutex()), l2(state_rec.mutex()), l3(control_rec.mutex()),
+      l4(joint_rec.mutex());
+  f.emplace_back("window_s", window);
+  f.emplace_back("tasks", tasks);
+  std::unordered_map<uint64_t, const ControlRec*> by_command;
+  for (const auto& c : rec.controls) by_command[c.seq] = &c;
+  std::vector<double> e2e, sensor_ctrl, compute, ctrl_motion;
+  std::vector<std::pair<double, double>> e2e_series;  // (t [s], latency [us]) for the CSV
+  uint64_t prev_cmd = 0, mismatched = 0;
+  std::unordered_map<uint64_t, bool> applied_cmds;
+  for (const auto& s : rec.states) {
+    if (s.command_seq == prev_cmd || s.command_seq == 0) continue;
+    prev_cmd = s.command_seq;
+    auto it = by_command.find(s.command_seq);
+    if (it == by_command.end()) continue;  // a hold or stop command, or a control state missed here
+    const ControlRec& c = *it->second;
+    if (c.wrench_seq != s.answered) {
+      ++mismatched;
+      continue;
+    }
+    applied_cmds[c.seq] = true;
+    e2e.push_back(double(s.applied - c.wrench_stamp) * 1e-3);
+    ctrl_motion.push_back(double(s.applied - c.stamp) * 1e-3);
+    e2e_series.emplace_back(double(s.stamp - rec.states.front().stamp) * 1e-9, e2e.back());  // states not empty here
+  }
+  for (const auto& c : rec.controls) {
+    sensor_ctrl.push_back(double(c.wrench_rx - c.wrench_stamp) * 1e-3);
+    compute.push_back(double(c.compute) * 1e-3);
+  }
+  const Stats e = stats_of(e2e), sc = stats_of(sensor_ctrl), cc = stats_of(compute), cm = stats_of(ctrl_motion);
+  add_stats(f, "end_to_end", e);
+  f.emplace_back("end_to_end.ratio_p50", e.p50 / two.p50);
+  f.emplace_back("end_to_end.ratio_p90", e.p90 / two.p90);
+  f.emplace_back("end_to_end.ratio_p99", e.p99 / two.p99);
+  f.emplace_back("end_to_end.ratio_p99.9", e.p999 / two.p999);
+  f.emplace_back("end_to_end.ratio_max", e.max / two.max);
+  add_stats(f, "hop.sensor_to_controller", sc);  // two DDS hops: sim -> sensor -> force
+  f.emplace_back("hop.sensor_to_controller.ratio_p50", sc.p50 / two.p50);
+  f.emplace_back("hop.sensor_to_controller.ratio_p99", sc.p99 / two.p99);
+  add_stats(f, "hop.controller_compute", cc);
+  add_stats(f, "hop.controller_to_motion", cm);  // one DDS hop + the wait for motion's cycle
+  f.emplace_back("hop.controller_to_motion.ratio_p50", cm.p50 / back.p50);
+  f.emplace_back("hop.controller_to_motion.ratio_p99", cm.p99 / back.p99);
+  f.emplace_back("commands.sent_in_control_cycles", double(rec.controls.size()));
+  f.emplace_back("commands.applied_and_matched", double(e2e.size()));
+  f.emplace_back("commands.superseded_or_missed", double(rec.controls.size() - applied_cmds.size()));
+  f.emplace_back("commands.seq_mismatch", double(mismatched));
+
+  add_loop(f, "loop.sim", rec.joints, &JointRec::stamp, o.cyclictest_p99_us);
+  add_loop(f, "loop.motion", rec.states, &StateRec::stamp, o.cyclictest_p99_us);
+  add_loop(f, "loop.sensor", rec.wrenches, &WrenchRec::rx_mono, o.cyclictest_p99_us);
+
+  double others = 0;
+  for (const auto& n : names) {
+    f.emplace_back("cpu." + n + "_pct", 100.0 * cpu[n]);
+    if (n != "cell-sim") others += 100.0 * cpu[n];
+  }
+  f.emplace_back("cpu.others_total_pct", others);
+  f.emplace_back("cpu.cell-bench_pct", 100.0 * self_cpu);
+  if (under_load.ok) add_cyclictest(f, "cyclictest_under_load", under_load);
+
+  // the targets of issue 7
+  f.emplace_back("target.end_to_end_p50_le_2.5x", e.p50 <= 2.5 * two.p50 ? 1 : 0);
+  f.emplace_back("target.end_to_end_p99_le_3x", e.p99 <= 3.0 * two.p99 ? 1 : 0);
+  for (const char* l : {"sim", "motion", "sensor"})
+    f.emplace_back(std::string("target.loop_") + l + "_p99_le_1.5x",
+                   get(f, std::string("loop.") + l + ".ratio_p99") <= 1.5 ? 1 : 0);
+  f.emplace_back("target.others_cpu_lt_30pct", others < 30.0 ? 1 : 0);
+  f.emplace_back("ok", ok && all_alive && e.n > 0 ? 1 : 0);
+
+  write_figures(f, o.out_dir + "/" + o.name + ".figures");
+  std::ofstream csv(o.out_dir + "/" + o.name + "_latency.csv");
+  csv << "kind,t_s,latency_us\n";
+  for (const auto& [t, v] : e2e_series) csv << "end_to_end," << t << ',' << v << '\n';
+  for (double v : pp.two_hop) csv << "two_hop_floor,," << v << '\n';
+  for (double v : pp.one_hop) csv << "one_hop_floor,," << v << '\n';
+  std::cerr << "cell-bench [" << o.name << "] done: " << e.n << " answered samples in " << window << " s" << std::endl;
+  return ok && all_alive && e.n > 0 ? 0 : 1;
+}
+
+// =======================================================================================
+// output
+
+std::string fmt(double v, int prec = 1) {
+  if (std::isnan(v)) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+
+void print_table(std::ostream& out, const std::map<std::string, Figures>& runs, const std::vector<std::string>& order,
+                 const Cyclictest& idle, const std::string& machine) {
+  out << "\ncell-bench on " << machine << "\n";
+  out << "cyclictest (1 kHz, SCHED_OTHER, idle): p50 " << fmt(idle.lateness.p50, 0) << " us, p99 "
+      << fmt(idle.lateness.p99, 0) << " us, max " << fmt(idle.lateness.max, 0) << " us, " << idle.late_1ms
+      << " of " << idle.lateness.n << " wake-ups > 1 ms late\n\n";
+  char line[512];
+  std::snprintf(line, sizeof line, "%-50s", "figure [us]");
+  out << line;
+  for (const auto& t : order) {
+    std::snprintf(line, sizeof line, " | %10s %7s", t.c_str(), "x floor");
+    out << line;
+  }
+  out << "\n" << std::string(50 + order.size() * 21, '-') << "\n";
+  struct Row {
+    std::string label, key, ratio_key;
+    int prec;
+  };
+  const std::vector<Row> rows = {
+      {"floor one hop (Wrench) p50", "floor.one_hop.p50_us", "", 1},
+      {"floor one hop (Wrench) p99", "floor.one_hop.p99_us", "", 1},
+      {"floor two hops (round trip) p50", "floor.two_hop.p50_us", "", 1},
+      {"floor two hops (round trip) p99", "floor.two_hop.p99_us", "", 1},
+      {"end to end p50", "end_to_end.p50_us", "end_to_end.ratio_p50", 1},
+      {"end to end p90", "end_to_end.p90_us", "end_to_end.ratio_p90", 1},
+      {"end to end p99", "end_to_end.p99_us", "end_to_end.ratio_p99", 1},
+      {"end to end p99.9", "end_to_end.p99.9_us", "end_to_end.ratio_p99.9", 1},
+      {"end to end max", "end_to_end.max_us", "end_to_end.ratio_max", 0},
+      {"end to end samples", "end_to_end.n", "", 0},
+      {"sensor->controller p50 (sim->sensor->force)", "hop.sensor_to_controller.p50_us",
+       "hop.sensor_to_controller.ratio_p50", 1},
+      {"sensor->controller p99", "hop.sensor_to_controller.p99_us", "hop.sensor_to_controller.ratio_p99", 1},
+      {"controller compute p50", "hop.controller_compute.p50_us", "", 1},
+      {"controller compute p99", "hop.controller_compute.p99_us", "", 1},
+      {"controller->motion p50 (vs one hop)", "hop.controller_to_motion.p50_us", "hop.controller_to_motion.ratio_p50",
+       1},
+      {"controller->motion p99", "hop.controller_to_motion.p99_us", "hop.controller_to_motion.ratio_p99", 1},
+      {"commands superseded/missed (count)", "commands.superseded_or_missed", "", 0},
+  };
+  auto print_row = [&](const std::string& label, const std::string& key, const std::string& ratio_key, int prec) {
+    std::snprintf(line, sizeof line, "%-50s", label.c_str());
+    out << line;
+    for (const auto& t : order) {
+      const Figures& f = runs.at(t);
+      std::snprintf(line, sizeof line, " | %10s %7s", fmt(get(f, key), prec).c_str(),
+                    ratio_key.empty() ? "" : (fmt(get(f, ratio_key), 2) + "x").c_str());
+      out << line;
+    }
+    out << "\n";
+  };
+  for (const auto& r : rows) print_row(r.label, r.key, r.ratio_key, r.prec);
+  for (const char* l : {"sim", "motion", "sensor"}) {
+    const std::string k = std::string("loop.") + l;
+    print_row(std::string("loop ") + l + " |period-1ms| p50", k + ".p50_us", "", 1);
+    print_row(std::string("loop ") + l + " |period-1ms| p99 (vs cyclictest p99)", k + ".p99_us", k + ".ratio_p99", 1);
+    print_row(std::string("loop ") + l + " |period-1ms| max", k + ".max_us", "", 0);
+    print_row(std::string("loop ") + l + " periods > 1 ms late (count)", k + ".late_1ms", "", 0);
+    print_row(std::string("loop ") + l + " p99 without those", k + ".p99_without_late_us", "", 1);
+  }
+  print_row("load average (1 min) at the window's start", "machine.loadavg_1min_at_start", "", 2);
+  print_row("load average (1 min) at the window's end", "machine.loadavg_1min_at_end", "", 2);
+  print_row("cyclictest under the cell's load p99", "cyclictest_under_load.p99_us", "", 0);
+  print_row("cyclictest under load > 1 ms late (count)", "cyclictest_under_load.late_1ms", "", 0);
+  out << std::string(50 + order.size() * 21, '-') << "\n";
+  for (const char* n : {"cell-sim", "cell-sensor", "cell-motion", "cell-force"})
+    print_row(std::string("CPU ") + n + " [% of one core]", std::string("cpu.") + n + "_pct", "", 1);
+  print_row("CPU services other than cell-sim [%]", "cpu.others_total_pct", "", 1);
+  print_row("CPU cell-bench itself [%]", "cpu.cell-bench_pct", "", 1);
+  out << "\ntargets (issue 7):\n";
+  const std::vector<std::pair<std::string, std::string>> targets = {
+      {"end-to-end p50 <= 2.5 x two-hop floor p50", "target.end_to_end_p50_le_2.5x"},
+      {"end-to-end p99 <= 3 x two-hop floor p99", "target.end_to_end_p99_le_3x"},
+      {"sim loop jitter p99 <= 1.5 x cyclictest p99", "target.loop_sim_p99_le_1.5x"},
+      {"motion loop jitter p99 <= 1.5 x cyclictest p99", "target.loop_motion_p99_le_1.5x"},
+      {"sensor loop jitter p99 <= 1.5 x cyclictest p99", "target.loop_sensor_p99_le_1.5x"},
+      {"services other than cell-sim < 30% of one core", "target.others_cpu_lt_30pct"},
+  };
+  for (const auto& [label, key] : targets) {
+    std::snprintf(line, sizeof line, "  %-50s", label.c_str());
+    out << line;
+    for (const auto& t : order) out << " " << t << ": " << (get(runs.at(t), key) == 1 ? "met    " : "NOT met");
+    out << "\n";
+  }
+}
+
+void json_string(std::ostream& out, const std::string& s) {
+  out << '"';
+  for (char c : s) {
+    if (c == '"' || c == '\\') out << '\\' << c;
+    else if (static_cast<unsigned char>(c) < 0x20) out << ' ';
+    else out << c;
+  }
+  out << '"';
+}
+
+void json_number(std::ostream& out, double v) {
+  if (!std::isfinite(v)) {
+    out << "null";
+    return;
+  }
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  out << b;
+}
+
+/// Nested JSON from dotted keys: "a.b.c_us" -> {"a": {"b": {"c_us": v}}}. A key's last
+/// dotted part holding a dot (p99.9) stays whole: splitting stops at a part that starts
+/// with a digit.
+void json_figures(std::ostream& out, const Figures& f, int indent) {
+  struct Node {
+    std::vector<std::string> order;
+    std::map<std::string, Node> children;
+    double value = NAN;
+    bool leaf = false;
+  };
+  Node root;
+  for (const auto& [key, v] : f) {
+    std::vector<std::string> parts;
+    std::string cur;
+    for (size_t i = 0; i < key.size(); ++i) {
+      if (key[i] == '.' && !(i + 1 < key.size() && std::isdigit(static_cast<unsigned char>(key[i + 1])))) {
+        parts.push_back(cur);
+        cur.clear();
+      } else {
+        cur += key[i];
+      }
+    }
+    parts.push_back(cur);
+    Node* n = &root;
+    for (const auto& p : parts) {
+      if (!n->children.count(p)) n->order.push_back(p);
+      n = &n->children[p];
+    }
+    n->leaf = true;
+    n->value = v;
+  }
+  std::function<void(const Node&, int)> emit = [&](const Node& n, int ind) {
+    if (n.leaf && n.children.empty()) return json_number(out, n.value);
+    out << "{";
+    bool first = true;
+    for (const auto& k : n.order) {
+      out << (first ? "\n" : ",\n") << std::string(size_t(ind + 2), ' ');
+      first = false;
+      json_string(out, k);
+      out << ": ";
+      emit(n.children.at(k), ind + 2);
+    }
+    out << "\n" << std::string(size_t(ind), ' ') << "}";
+  };
+  emit(root, indent);
+}
+
+std::string machine_description() {
+  std::string model;
+  std::ifstream cpu("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpu, line))
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  utsname u{};
+  uname(&u);
+  return std::to_string(sysconf(_SC_NPROCESSORS_ONLN)) + " CPUs (" + model + "), Linux " + u.release;
+}
+
+long parse_count(const std::string& flag, const char* text, long lo, long hi) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text, &end, 10);
+  if (end == text || *end || errno || v < lo || v > hi) {
+    std::cerr << "cell-bench: " << flag << ": '" << text << "' is not an integer in [" << lo << ", " << hi << "]\n"
+              << kUsage << std::endl;
+    std::exit(2);
+  }
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  install_stop_handlers();
+  // the peer mode, exec'ed by the ping-pong
+  if (argc >= 2 && std::string(argv[1]) == "--pingpong-peer") {
+    int domain = -1;
+    std::string profiles;
+    for (int i = 2; i + 1 < argc; i += 2) {
+      if (std::string(argv[i]) == "--domain") domain = int(parse_count("--domain", argv[i + 1], 0, 232));
+      else if (std::string(argv[i]) == "--profiles") profiles = argv[i + 1];
+    }
+    try {
+      return run_peer(domain, profiles);
+    } catch (const std::exception& e) {
+      std::cerr << "cell-bench peer: " << e.what() << std::endl;
+      return 1;
+    }
+  }
+
+  const std::string exe = self_exe();
+  std::string root = find_root(fs::path(exe).parent_path());
+  if (root.empty()) root = find_root(fs::current_path());
+  TransportOptions base;
+  base.exe = exe;
+  base.services_dir = fs::path(exe).parent_path().string();
+  base.config = root.empty() ? "" : root + "/deploy/config/cell-sim.yaml";
+  base.profiles = root.empty() ? "" : root + "/deploy/dds/profiles.xml";
+  base.out_dir = root.empty() ? "out/bench" : root + "/out/bench";
+  std::string png, plotter = root.empty() ? "" : root + "/scripts/bench_plot.py";
+  std::vector<std::string> transports = {"shm", "udp"};
+  long cyclictest_loops = 10000;
+  bool json = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> const char* {
+      if (i + 1 >= argc) {
+        std::cerr << "cell-bench: " << a << " needs a value\n" << kUsage << std::endl;
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage << std::endl;
+      return 0;
+    } else if (a == "--transports") {
+      transports.clear();
+      std::istringstream in(value());
+      std::string t;
+      while (std::getline(in, t, ','))
+        if (t == "shm" || t == "udp") transports.push_back(t);
+        else {
+          std::cerr << "cell-bench: --transports: unknown transport '" << t << "' (allowed: shm, udp)" << std::endl;
+          return 2;
+        }
+    } else if (a == "--samples") {
+      base.samples = int(parse_count(a, value(), 100, 10000000));
+    } else if (a == "--pingpong") {
+      base.pingpong = int(parse_count(a, value(), 100, 10000000));
+    } else if (a == "--cyclictest-loops") {
+      cyclictest_loops = parse_count(a, value(), 100, 100000000);
+    } else if (a == "--settle-time") {
+      base.settle_time = double(parse_count(a, value(), 1, 10));
+    } else if (a == "--config") {
+      base.config = fs::absolute(value()).string();
+    } else if (a == "--profiles") {
+      base.profiles = fs::absolute(value()).string();
+    } else if (a == "--services") {
+      base.services_dir = fs::absolute(value()).string();
+    } else if (a == "--out") {
+      base.out_dir = fs::absolute(value()).string();
+    } else if (a == "--png") {
+      png = fs::absolute(value()).string();
+    } else if (a == "--plotter") {
+      plotter = fs::absolute(value()).string();
+    } else if (a == "--no-loaded-cyclictest") {
+      base.loaded_cyclictest = false;
+    } else if (a == "--json") {
+      json = true;
+    } else {
+      std::cerr << "cell-bench: unknown option '" << a << "'\n" << kUsage << std::endl;
+      return 2;
+    }
+  }
+  for (const auto& [what, path] : {std::pair<std::string, std::string>{"--config", base.config},
+                                   {"--profiles", base.profiles},
+                                   {"--services", base.services_dir + "/cell-sim"}})
+    if (path.empty() || access(path.c_str(), R_OK) != 0) {
+      std::cerr << "cell-bench: " << what << ": cannot read '" << path << "'" << std::endl;
+      return 2;
+    }
+  if (transports.empty()) {
+    std::cerr << "cell-bench: no transport to run" << std::endl;
+    return 2;
+  }
+  std::error_code ec;
+  fs::create_directories(base.out_dir, ec);
+  if (ec) {
+    std::cerr << "cell-bench: cannot create " << base.out_dir << ": " << ec.message() << std::endl;
+    return 1;
+  }
+  std::ostream& table_out = json ? std::cerr : std::cout;
+
+  // the jitter floor: cyclictest at 1 kHz on the idle machine
+  base.cyclictest = find_in_path("cyclictest");
+  Cyclictest idle;
+  if (base.cyclictest.empty()) {
+    idle.error = "cyclictest not installed (Debian package rt-tests): jitter floor and its ratios skipped";
+    std::cerr << "cell-bench: " << idle.error << std::endl;
+  } else {
+    std::cerr << "cell-bench: cyclictest, " << cyclictest_loops << " wake-ups at 1 kHz" << std::endl;
+    const std::string log = base.out_dir + "/cyclictest-idle.log";
+    fs::remove(log, ec);
+    Child c("cyclictest", cyclictest_args(base.cyclictest, cyclictest_loops), {}, log);
+    c.wait();
+    if (stop_requested()) return 1;
+    idle = parse_cyclictest(log);
+    if (!idle.ok) std::cerr << "cell-bench: cyclictest: " << idle.error << std::endl;
+  }
+  base.cyclictest_p99_us = idle.ok ? idle.lateness.p99 : NAN;
+
+  // each transport in a forked child (no DDS in this process, so fork is safe)
+  std::map<std::string, Figures> runs;
+  std::vector<std::string> done;
+  int rc = 0;
+  for (const auto& t : transports) {
+    TransportOptions o = base;
+    o.name = t;
+    if (t == "udp") {
+      o.profiles = base.out_dir + "/profiles-udp-loopback.xml";
+      std::ofstream(o.profiles) << udp_profiles(read_text(base.profiles));
+    }
+    const std::string figures = base.out_dir + "/" + t + ".figures";
+    fs::remove(figures, ec);
+    const pid_t parent = getpid();
+    const pid_t pid = fork();
+    if (pid < 0) {
+      std::cerr << "cell-bench: fork failed" << std::endl;
+      return 1;
+    }
+    if (pid == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (getppid() != parent) _exit(1);
+      int code = 1;
+      try {
+        code = run_transport(o);
+      } catch (const std::exception& e) {
+        std::cerr << "cell-bench [" << t << "] " << e.what() << std::endl;
+      }
+      std::cout.flush();
+      std::cerr.flush();
+      _exit(code);  // no static destructors of the parent's copy
+    }
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+    }
+    if (stop_requested()) {
+      std::cerr << "cell-bench: interrupted" << std::endl;
+      return 1;
+    }
+    if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0)) rc = 1;
+    if (fs::exists(figures)) {
+      runs[t] = read_figures(figures);
+      done.push_back(t);
+    }
+  }
+  if (done.empty()) {
+    std::cerr << "cell-bench: no transport measured" << std::endl;
+    return 1;
+  }
+
+  const std::string machine = machine_description();
+  print_table(table_out, runs, done, idle, machine);
+  if (json) {
+    std::cout << "{\n  \"machine\": ";
+    json_string(std::cout, machine);
+    std::cout << ",\n  \"jitter_floor_cyclictest\": ";
+    Figures c;
+    if (idle.ok) add_cyclictest(c, "x", idle);
+    Figures cc;
+    for (auto& [k, v] : c) cc.emplace_back(k.substr(2), v);
+    if (idle.ok) json_figures(std::cout, cc, 2);
+    else json_string(std::cout, idle.error);
+    for (const auto& t : done) {
+      std::cout << ",\n  ";
+      json_string(std::cout, t);
+      std::cout << ": ";
+      json_figures(std::cout, runs[t], 2);
+    }
+    std::cout << "\n}" << std::endl;
+  }
+  if (!png.empty()) {
+    std::vector<std::string> args = {"/usr/bin/python3", plotter, png};
+    for (const auto& t : done) args.push_back(t + "=" + base.out_dir + "/" + t + "_latency.csv");
+    Child plot("plot", args, {}, base.out_dir + "/plot.log");
+    const int st = plot.wait();
+    if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0)) {
+      std::cerr << "cell-bench: the plot failed (see " << base.out_dir << "/plot.log)" << std::endl;
+      rc = 1;
+    } else {
+      std::cerr << "cell-bench: wrote " << png << std::endl;
+    }
+  }
+  return rc;
+}

@@ -1,0 +1,276 @@
+// cell-learn: records every task's run (wrench, tool pose, task status) to disk as it
+// happens, and learns reference trajectories from successful runs on request (paper, end
+// of section 2.4): splines through the run's low-force samples and its last sample. The
+// latest trajectory is saved and published on cell/learning/trajectory, transient local,
+// so a controller that starts later still receives it.
+//
+// Durability: rows are written as they arrive and fsync'd every `learn.sync_period`;
+// cell/learning/status reports how many rows of the current recording are on disk, which
+// is what a kill cannot lose.
+
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+
+#include "cell/core/config.hpp"
+#include "cell/core/log.hpp"
+#include "cell/core/periodic.hpp"
+#include "cell/core/process.hpp"
+#include "cell/dds/participant.hpp"
+#include "cell/dds/topics.hpp"
+#include "cell/learning/reference_trajectory.hpp"
+#include "cell/learning/run_recording.hpp"
+#include "cellPubSubTypes.h"
+
+using namespace cell;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kUsage =
+    "cell-learn: run recording and reference-trajectory learning\n"
+    "usage: cell-learn --config FILE [--domain N] [--profiles FILE]\n"
+    "reads the 'learn' section of the cell configuration; a relative learn.directory is\n"
+    "resolved against $STATE_DIRECTORY (systemd's StateDirectory) or the working directory";
+
+struct LearnConfig {
+  fs::path directory;
+  learning::LearningParams params;
+  double sync_period = 0.05;
+};
+
+LearnConfig learn_config_from(const ConfigNode& s) {
+  LearnConfig c;
+  fs::path dir = s.text("directory");
+  if (dir.empty()) s.fail("directory", "expected a directory path, got an empty string");
+  if (dir.is_relative()) {
+    const char* state = std::getenv("STATE_DIRECTORY");
+    dir = (state ? fs::path(state) : fs::current_path()) / dir;
+  }
+  c.directory = dir;
+  c.params.force_max = s.number_or("force_max", 1.0, 0.0, 1000.0);
+  c.params.torque_max = s.number_or("torque_max", 0.05, 0.0, 100.0);
+  c.params.use_fz = s.boolean_or("use_fz", true);
+  c.params.min_dt = s.number_or("min_dt", 0.5, 0.0, 100.0);
+  c.sync_period = s.number_or("sync_period", 0.05, 0.001, 10.0);
+  return c;
+}
+
+std::string last_line(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
+class LearnService {
+ public:
+  LearnService(const LearnConfig& config, cell::dds::Participant& p)
+      : config_(config),
+        wrenches_(p, topics::kWrench, qos::kStreamReader),
+        states_(p, topics::kRobotState, qos::kStreamReader),
+        statuses_(p, topics::kTaskStatus, qos::kStatusReader),
+        requests_(p, topics::kLearnRequest, qos::kRequestReader),
+        trajectory_writer_(p, topics::kTrajectory, qos::kStatusWriter),
+        status_writer_(p, topics::kLearnStatus, qos::kStatusWriter) {
+    fs::create_directories(config_.directory);
+    publish_saved_trajectory();
+    publish_status();
+  }
+
+  void spin() {
+    while (!stop_requested()) {
+      notify_watchdog();
+      wrenches_.wait(std::chrono::milliseconds(5));
+      const int64_t now = monotonic_ns();
+      if (states_.take_latest(state_) > 0) have_state_ = true;
+      while (statuses_.take(task_)) on_task_status(now);
+      while (wrenches_.take(wrench_)) record(now);
+      while (requests_.take(request_)) on_request();
+      if (recorder_) recorder_->sync(now);
+      if (now - status_ns_ > 100000000) publish_status();
+    }
+    if (recorder_) recorder_->close("interrupted (cell-learn stopped)", monotonic_ns());
+  }
+
+ private:
+  fs::path recording_path(uint32_t task) const { return config_.directory / ("task-" + std::to_string(task) + ".csv"); }
+
+  void on_task_status(int64_t now) {
+    const uint32_t id = task_.task_id();
+    if (task_.state() == msg::TASK_RUNNING && (!recorder_ || recording_task_ != id)) {
+      if (recorder_) recorder_->close("superseded by task " + std::to_string(id), now);
+      try {
+        recorder_ = std::make_unique<learning::RunRecorder>(
+            recording_path(id).string(), "cell run recording, task " + std::to_string(id) + ", strategy " +
+                                             task_.strategy().to_string(),
+            config_.sync_period);
+        recording_task_ = id;
+        t0_ns_ = 0;
+        log_info("recording task " + std::to_string(id) + " to " + recorder_->path());
+      } catch (const learning::LearningError& e) {
+        log_error(e.what());
+        recorder_.reset();
+      }
+      publish_status();
+      return;
+    }
+    const bool ended = task_.state() == msg::TASK_SUCCEEDED || task_.state() == msg::TASK_FAILED ||
+                       task_.state() == msg::TASK_ABORTED;
+    if (ended && recorder_ && recording_task_ == id) {
+      static const char* names[] = {"idle", "running", "succeeded", "failed", "aborted", "rejected"};
+      recorder_->close(std::string(names[task_.state()]) + " " + task_.reason().to_string(), now);
+      log_info("task " + std::to_string(id) + " recorded: " + std::to_string(recorder_->rows()) + " rows");
+      recorder_.reset();
+      recording_task_ = 0;
+      publish_status();
+    }
+  }
+
+  void record(int64_t now) {
+    if (!recorder_ || !have_state_) return;
+    if (t0_ns_ == 0) t0_ns_ = wrench_.header().stamp_ns();
+    learning::RecordedSample s;
+    s.t = double(wrench_.header().stamp_ns() - t0_ns_) * 1e-9;
+    for (int i = 0; i < 4; ++i) s.pose[i] = state_.pose()[i];
+    for (int i = 0; i < 3; ++i) {
+      s.force[i] = wrench_.force()[i];
+      s.torque[i] = wrench_.torque()[i];
+    }
+    if (!recorder_->append(s, now) && io_log_.allow()) log_error("cannot write to " + recorder_->path());
+  }
+
+  void on_request() {
+    last_request_ = request_.request_id();
+    const uint32_t task = request_.task_id();
+    const fs::path run_path = recording_path(task);
+    try {
+      if (!fs::exists(run_path)) throw learning::LearningError("no recording of task " + std::to_string(task) + " in " + config_.directory.string());
+      const std::string end = last_line(run_path);
+      if (end.rfind("# end succeeded", 0) != 0)
+        throw learning::LearningError("task " + std::to_string(task) + " did not succeed (" +
+                                      (end.rfind("# end", 0) == 0 ? end.substr(6) : "recording not finished") +
+                                      "): a reference is learnt from a successful run only");
+      learning::LearningParams params = config_.params;
+      if (request_.force_max() > 0) params.force_max = request_.force_max();
+      if (request_.torque_max() > 0) params.torque_max = request_.torque_max();
+      if (request_.min_dt() > 0) params.min_dt = request_.min_dt();
+      const auto run = learning::load_run(run_path.string());
+      const auto trajectory = learning::learn_reference_trajectory(run, params);
+      const fs::path out = config_.directory / ("trajectory-" + std::to_string(task) + ".csv");
+      trajectory.save_file(out.string());
+      trajectory.save_file((config_.directory / "trajectory-latest.csv").string());
+      publish(trajectory, task);
+      ok_ = true;
+      message_ = "learnt from task " + std::to_string(task) + ": " + std::to_string(trajectory.control_points().size()) +
+                 " control points over " + std::to_string(trajectory.t_end() - trajectory.t0()) + " s, saved to " +
+                 out.string();
+      log_info(message_);
+    } catch (const std::exception& e) {
+      ok_ = false;
+      message_ = e.what();
+      log_warn("learn request " + std::to_string(last_request_) + ": " + message_);
+    }
+    publish_status();
+  }
+
+  void publish(const learning::ReferenceTrajectory& t, uint32_t source_task) {
+    msg::ReferenceTrajectory m;
+    m.header().seq(++trajectory_id_);
+    m.header().stamp_ns(realtime_ns());
+    m.trajectory_id(trajectory_id_);
+    m.source_task_id(source_task);
+    m.degree(t.degree());
+    for (const auto& cp : t.control_points()) {
+      msg::TrajectoryPoint p;
+      p.t(cp.t);
+      for (int i = 0; i < 4; ++i) p.pose()[i] = cp.pose(i);
+      m.points().push_back(p);
+    }
+    trajectory_writer_.write(m);
+  }
+
+  void publish_saved_trajectory() {
+    const fs::path latest = config_.directory / "trajectory-latest.csv";
+    if (!fs::exists(latest)) return;
+    try {
+      publish(learning::ReferenceTrajectory::load_file(latest.string()), 0);
+      log_info("published the saved trajectory " + latest.string());
+    } catch (const learning::LearningError& e) {
+      log_warn(std::string("saved trajectory not published: ") + e.what());
+    }
+  }
+
+  void publish_status() {
+    msg::LearnStatus s;
+    s.header().seq(++status_seq_);
+    s.header().stamp_ns(realtime_ns());
+    s.recording_task_id(recording_task_);
+    s.rows_durable(recorder_ ? recorder_->durable_rows() : 0);
+    s.request_id(last_request_);
+    s.request_ok(ok_);
+    s.message(message_.substr(0, 255));
+    s.recording_path(recorder_ ? recorder_->path().substr(0, 255) : "");
+    status_writer_.write(s);
+    status_ns_ = monotonic_ns();
+  }
+
+  LearnConfig config_;
+  cell::dds::Reader<msg::WrenchPubSubType> wrenches_;
+  cell::dds::Reader<msg::RobotStatePubSubType> states_;
+  cell::dds::Reader<msg::TaskStatusPubSubType> statuses_;
+  cell::dds::Reader<msg::LearnRequestPubSubType> requests_;
+  cell::dds::Writer<msg::ReferenceTrajectoryPubSubType> trajectory_writer_;
+  cell::dds::Writer<msg::LearnStatusPubSubType> status_writer_;
+  msg::Wrench wrench_;
+  msg::RobotState state_;
+  msg::TaskStatus task_;
+  msg::LearnRequest request_;
+  bool have_state_ = false;
+  std::unique_ptr<learning::RunRecorder> recorder_;
+  uint32_t recording_task_ = 0, trajectory_id_ = 0;
+  int64_t t0_ns_ = 0, status_ns_ = 0;
+  uint64_t status_seq_ = 0, last_request_ = 0;
+  bool ok_ = false;
+  std::string message_;
+  LogThrottle io_log_{std::chrono::seconds(1)};
+};
+
+int run(const ServiceArgs& args) {
+  ConfigNode root = ConfigNode::load_file(args.config_path);
+  ConfigNode section = root.section("learn");
+  const LearnConfig config = learn_config_from(section);
+  section.finish();
+  cell::dds::Participant participant(args.domain, "cell-learn", args.profiles_path);
+  LearnService service(config, participant);
+  log_info("recording runs into " + config.directory.string());
+  notify_ready("recording");
+  service.spin();
+  notify_stopping();
+  log_info("stopping");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  log_set_component("cell-learn");
+  install_stop_handlers();
+  ServiceArgs args = parse_service_args(argc, argv, kUsage);
+  if (!args.extra_error.empty()) {
+    log_error(args.extra_error);
+    return 2;
+  }
+  try {
+    return run(args);
+  } catch (const ConfigError& e) {
+    log_error(std::string("configuration: ") + e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    log_error(e.what());
+    return 1;
+  }
+}

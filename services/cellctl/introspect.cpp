@@ -1,0 +1,606 @@
+#include "introspect.hpp"
+
+#include <unistd.h>
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastrtps/types/DynamicData.h>
+#include <fastrtps/types/DynamicDataFactory.h>
+#include <fastrtps/types/DynamicPubSubType.h>
+#include <fastrtps/types/TypeObjectFactory.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "cell/core/periodic.hpp"
+#include "cell/core/process.hpp"
+#include "cell/introspection/bag.hpp"
+#include "cell/introspection/graph.hpp"
+#include "cell/introspection/raw_type.hpp"
+
+namespace cell::cellctl {
+
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace ftypes = eprosima::fastrtps::types;
+namespace ix = cell::introspection;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+using Clock = std::chrono::steady_clock;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The flags of one command: "--name value" (or bare "--loop"), one optional positional.
+struct Flags {
+  std::string positional;
+  std::map<std::string, std::string> values;
+
+  bool has(const std::string& f) const { return values.count(f) != 0; }
+  double number(const std::string& f, double fallback, double lo, double hi) const {
+    auto it = values.find(f);
+    if (it == values.end()) return fallback;
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(it->second.c_str(), &end);
+    if (end == it->second.c_str() || *end != '\0' || errno != 0 || !std::isfinite(v) || v < lo || v > hi) {
+      std::ostringstream m;
+      m << f << ": '" << it->second << "' is not a number in [" << lo << ", " << hi << "]";
+      throw UsageError(m.str());
+    }
+    return v;
+  }
+  std::vector<std::string> list(const std::string& f) const {
+    std::vector<std::string> out;
+    auto it = values.find(f);
+    if (it == values.end()) return out;
+    std::stringstream ss(it->second);
+    std::string item;
+    while (std::getline(ss, item, ','))
+      if (!item.empty()) out.push_back(item);
+    if (out.empty()) throw UsageError(f + ": expected a comma-separated list of topics");
+    return out;
+  }
+};
+
+Flags parse_flags(const IntrospectionArgs& a, const std::string& positional_name, const std::set<std::string>& with_value,
+                  const std::set<std::string>& bare = {}) {
+  Flags f;
+  for (size_t i = 0; i < a.rest.size(); ++i) {
+    const std::string& s = a.rest[i];
+    if (with_value.count(s)) {
+      if (i + 1 >= a.rest.size()) throw UsageError(a.command + ": " + s + " needs a value");
+      f.values[s] = a.rest[++i];
+    } else if (bare.count(s)) {
+      f.values[s] = "";
+    } else if (!s.empty() && s[0] == '-') {
+      throw UsageError(a.command + ": unknown option '" + s + "'");
+    } else if (!positional_name.empty() && f.positional.empty()) {
+      f.positional = s;
+    } else {
+      throw UsageError(a.command + ": unexpected argument '" + s + "'");
+    }
+  }
+  if (!positional_name.empty() && f.positional.empty()) throw UsageError(a.command + ": no " + positional_name + " given");
+  return f;
+}
+
+std::chrono::milliseconds ms(double seconds) { return std::chrono::milliseconds(static_cast<int64_t>(seconds * 1e3)); }
+
+/// Sleeps up to `d`, returns early on SIGINT/SIGTERM. False if interrupted.
+bool sleep_for(std::chrono::milliseconds d) {
+  const auto until = Clock::now() + d;
+  while (Clock::now() < until) {
+    if (stop_requested()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
+  return static_cast<int64_t>(t.seconds()) * 1000000000LL + static_cast<int64_t>(t.nanosec());
+}
+
+std::string known_topics(const ix::Graph& g) {
+  std::string s;
+  for (const auto& [name, t] : g.topics())
+    if (t.writers > 0) s += (s.empty() ? "" : ", ") + name;
+  return s.empty() ? "none" : s;
+}
+
+/// The topic with a writer, or a usage-level error (exit 2) naming what is there.
+ix::TopicInfo find_topic(const IntrospectionArgs& a, ix::Graph& g, const std::string& topic, double wait_s) {
+  ix::TopicInfo t;
+  if (!g.wait_for_writer(topic, ms(wait_s), t)) {
+    std::ostringstream m;
+    m << "no writer of topic '" << topic << "' on domain " << a.domain << " within " << wait_s
+      << " s (topics with writers: " << known_topics(g) << ")";
+    throw UsageError(m.str());
+  }
+  // the TypeObject and TypeInformation come with the same announcement; give a late
+  // second writer a moment anyway
+  return t;
+}
+
+fdds::DataReaderQos reader_qos(bool reliable, bool transient_local, int32_t depth) {
+  fdds::DataReaderQos q;  // constructed, never from get_default_* (which overwrites overrides)
+  q.reliability().kind = reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = depth;
+  q.resource_limits().max_samples = depth;
+  q.resource_limits().max_instances = 1;
+  q.resource_limits().max_samples_per_instance = depth;
+  q.data_sharing().off();  // it may switch itself on for plain types otherwise
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return q;
+}
+
+struct Received {
+  int64_t topic_id = 0;
+  int64_t recv_ns = 0;
+  int64_t source_ns = 0;
+  std::vector<uint8_t> bytes;
+};
+
+/// Takes raw samples from its readers as they come and queues them.
+class Collector : public fdds::DataReaderListener {
+ public:
+  void watch(fdds::DataReader* r, int64_t topic_id) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ids_[r] = topic_id;
+  }
+  void on_data_available(fdds::DataReader* reader) override {
+    ix::RawSample s;
+    fdds::SampleInfo info;
+    int64_t id = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      id = ids_[reader];
+    }
+    while (reader->take_next_sample(&s, &info) == ReturnCode::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      Received r;
+      r.topic_id = id;
+      r.recv_ns = to_ns(info.reception_timestamp);
+      if (r.recv_ns <= 0) r.recv_ns = realtime_ns();
+      r.source_ns = to_ns(info.source_timestamp);
+      r.bytes = std::move(s.bytes);
+      std::lock_guard<std::mutex> lock(mutex_);
+      queue_.push_back(std::move(r));
+    }
+  }
+  std::vector<Received> drain() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<Received> out;
+    out.swap(queue_);
+    return out;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<fdds::DataReader*, int64_t> ids_;
+  std::vector<Received> queue_;
+};
+
+/// Registers the pass-through type under `type_name` (once) and creates the topic.
+fdds::Topic* raw_topic(ix::Graph& g, const std::string& topic, const std::string& type_name, uint32_t max_size,
+                       ix::RawPubSubType** type_out = nullptr) {
+  auto* p = g.participant();
+  if (auto* existing = dynamic_cast<fdds::Topic*>(p->lookup_topicdescription(topic))) return existing;
+  if (!p->find_type(type_name).get()) {
+    auto* raw = new ix::RawPubSubType(type_name, max_size);
+    if (type_out) *type_out = raw;
+    fdds::TypeSupport ts(raw);
+    if (ts.register_type(p) != ReturnCode::RETCODE_OK)
+      throw ix::IntrospectionError("cannot register a pass-through type " + type_name);
+  }
+  fdds::Topic* t = p->create_topic(topic, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (!t) throw ix::IntrospectionError("cannot create topic " + topic + " of type " + type_name);
+  return t;
+}
+
+fdds::DataReader* raw_reader(ix::Graph& g, const ix::TopicInfo& t, bool mirror_qos, Collector& c, int64_t id) {
+  fdds::Topic* topic = raw_topic(g, t.name, t.type_name, 4096);
+  auto q = mirror_qos ? reader_qos(t.reliable, t.transient_local, 256) : reader_qos(false, false, 256);
+  auto* r = g.subscriber()->create_datareader(topic, q, &c, fdds::StatusMask::data_available());
+  if (!r) throw ix::IntrospectionError("cannot create a reader on " + t.name);
+  c.watch(r, id);
+  return r;
+}
+
+ix::ResolvedType resolve_or_throw(const IntrospectionArgs& a, ix::Graph& g, const ix::TopicInfo& t) {
+  g.set_builtin_types(a.builtin_types);
+  auto r = g.resolve(t, std::chrono::seconds(3));
+  if (!r.type) throw ix::IntrospectionError(r.error);
+  return r;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(std::ceil(p / 100.0 * double(v.size())) - 1));
+  return v[i];
+}
+
+// ---- topics -------------------------------------------------------------------------
+
+int cmd_topics(const IntrospectionArgs& a) {
+  const Flags f = parse_flags(a, "", {"--wait"});
+  const double wait_s = f.number("--wait", 2.0, 0.1, 3600);
+  ix::Graph g(a.domain, "cellctl", a.profiles);
+  sleep_for(ms(wait_s));
+  const auto parts = g.participants();
+  std::cout << "participants (" << parts.size() << "):";
+  for (const auto& p : parts) std::cout << " " << p;
+  std::cout << "\n";
+  const auto topics = g.topics();
+  size_t w_topic = 5, w_type = 4;
+  for (const auto& [name, t] : topics) {
+    w_topic = std::max(w_topic, name.size());
+    w_type = std::max(w_type, t.type_name.size());
+  }
+  std::printf("%-*s  %-*s  %7s  %7s  %s\n", int(w_topic), "topic", int(w_type), "type", "writers", "readers",
+              "type object");
+  for (const auto& [name, t] : topics) {
+    const char* tobj = t.type_object ? (t.type_information ? "yes (+ type information)" : "yes")
+                                     : (t.type_information ? "type information only" : (t.writers ? "no" : "-"));
+    std::printf("%-*s  %-*s  %7d  %7d  %s\n", int(w_topic), name.c_str(), int(w_type), t.type_name.c_str(), t.writers,
+                t.readers, tobj);
+  }
+  std::fflush(stdout);
+  return 0;
+}
+
+// ---- echo ---------------------------------------------------------------------------
+
+int cmd_echo(const IntrospectionArgs& a) {
+  const Flags f = parse_flags(a, "TOPIC", {"--count", "--wait"});
+  const double count = f.number("--count", 0, 0, 1e12);
+  const double wait_s = f.number("--wait", 5.0, 0.1, 3600);
+  ix::Graph g(a.domain, "cellctl", a.profiles);
+  const ix::TopicInfo t = find_topic(a, g, f.positional, wait_s);
+  const ix::ResolvedType rt = resolve_or_throw(a, g, t);
+  std::cerr << "# " << t.name << ": " << t.type_name << " (type from " << rt.source << ")" << std::endl;
+
+  // subscribe with the type built from the wire
+  fdds::TypeSupport ts(new ftypes::DynamicPubSubType(rt.type));
+  ts->auto_fill_type_object(false);
+  ts->auto_fill_type_information(false);
+  if (ts.register_type(g.participant(), t.type_name) != ReturnCode::RETCODE_OK)
+    throw ix::IntrospectionError("cannot register the dynamic type " + t.type_name);
+  fdds::Topic* topic = g.participant()->create_topic(t.name, t.type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (!topic) throw ix::IntrospectionError("cannot create topic " + t.name);
+  auto* reader = g.subscriber()->create_datareader(topic, reader_qos(t.reliable, t.transient_local, 16));
+  if (!reader) throw ix::IntrospectionError("cannot create a reader on " + t.name);
+
+  ftypes::DynamicData* data = ftypes::DynamicDataFactory::get_instance()->create_data(rt.type);
+  fdds::SampleInfo info;
+  uint64_t n = 0;
+  while (!stop_requested() && (count == 0 || double(n) < count)) {
+    if (!reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100000000))) continue;
+    while (reader->take_next_sample(data, &info) == ReturnCode::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      ++n;
+      std::cout << "--- " << t.name << " #" << n << " source_ns " << to_ns(info.source_timestamp) << "\n"
+                << ix::to_text(data, rt.type);
+      std::cout.flush();
+      if (count != 0 && double(n) >= count) break;
+    }
+  }
+  ftypes::DynamicDataFactory::get_instance()->delete_data(data);
+  g.subscriber()->delete_datareader(reader);
+  g.participant()->delete_topic(topic);
+  return n > 0 ? 0 : 1;
+}
+
+// ---- rate / latency -----------------------------------------------------------------
+
+/// Samples of `t` for `duration` seconds counted from the first one.
+std::vector<Received> collect(ix::Graph& g, const ix::TopicInfo& t, double duration_s, double first_within_s) {
+  Collector c;
+  auto* r = raw_reader(g, t, false, c, 1);
+  std::vector<Received> all;
+  const auto give_up = Clock::now() + ms(first_within_s);
+  Clock::time_point end{};
+  while (!stop_requested()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    auto got = c.drain();
+    if (!got.empty() && all.empty()) end = Clock::now() + ms(duration_s);
+    for (auto& s : got) all.push_back(std::move(s));
+    if (all.empty() && Clock::now() > give_up) break;
+    if (!all.empty() && Clock::now() > end) break;
+  }
+  g.subscriber()->delete_datareader(r);
+  // keep exactly the window [first, first + duration]
+  if (!all.empty()) {
+    const int64_t t0 = all.front().recv_ns;
+    const int64_t t1 = t0 + static_cast<int64_t>(duration_s * 1e9);
+    all.erase(std::remove_if(all.begin(), all.end(), [&](const Received& s) { return s.recv_ns > t1; }), all.end());
+  }
+  return all;
+}
+
+int cmd_rate(const IntrospectionArgs& a) {
+  const Flags f = parse_flags(a, "TOPIC", {"--duration", "--wait"});
+  const double duration = f.number("--duration", 5.0, 0.1, 86400);
+  const double wait_s = f.number("--wait", 5.0, 0.1, 3600);
+  ix::Graph g(a.domain, "cellctl", a.profiles);
+  const ix::TopicInfo t = find_topic(a, g, f.positional, wait_s);
+  auto s = collect(g, t, duration, wait_s);
+  if (s.size() < 2) {
+    std::cerr << "cellctl: " << s.size() << " sample(s) of " << t.name << " received, no rate" << std::endl;
+    return 1;
+  }
+  std::sort(s.begin(), s.end(), [](const Received& x, const Received& y) { return x.recv_ns < y.recv_ns; });
+  std::vector<double> periods;
+  for (size_t i = 1; i < s.size(); ++i) periods.push_back(double(s[i].recv_ns - s[i - 1].recv_ns) * 1e-6);
+  const double span = double(s.back().recv_ns - s.front().recv_ns) * 1e-9;
+  double mean = 0;
+  for (double p : periods) mean += p;
+  mean /= double(periods.size());
+  std::printf("%s: rate: %.1f Hz (%zu samples in %.3f s)\n", t.name.c_str(), double(s.size() - 1) / span, s.size(),
+              span);
+  std::printf("period [ms]: mean %.3f p50 %.3f p99 %.3f max %.3f\n", mean, percentile(periods, 50),
+              percentile(periods, 99), *std::max_element(periods.begin(), periods.end()));
+  std::fflush(stdout);
+  return 0;
+}
+
+int cmd_latency(const IntrospectionArgs& a) {
+  const Flags f = parse_flags(a, "TOPIC", {"--duration", "--wait"});
+  const double duration = f.number("--duration", 5.0, 0.1, 86400);
+  const double wait_s = f.number("--wait", 5.0, 0.1, 3600);
+  ix::Graph g(a.domain, "cellctl", a.profiles);
+  const ix::TopicInfo t = find_topic(a, g, f.positional, wait_s);
+  const ix::ResolvedType rt = resolve_or_throw(a, g, t);
+  auto s = collect(g, t, duration, wait_s);
+  if (s.empty()) {
+    std::cerr << "cellctl: no sample of " << t.name << " received" << std::endl;
+    return 1;
+  }
+  ftypes::DynamicPubSubType decoder(rt.type);
+  ftypes::DynamicData* data = ftypes::DynamicDataFactory::get_instance()->create_data(rt.type);
+  std::vector<double> lat;
+  for (const auto& r : s) {
+    eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<uint32_t>(r.bytes.size()));
+    std::copy(r.bytes.begin(), r.bytes.end(), p.data);
+    p.length = static_cast<uint32_t>(r.bytes.size());
+    int64_t stamp = 0;
+    if (!decoder.deserialize(&p, data)) continue;
+    if (!ix::read_integer(data, rt.type, "header.stamp_ns", stamp)) {
+      ftypes::DynamicDataFactory::get_instance()->delete_data(data);
+      throw UsageError("the samples of " + t.name + " (" + t.type_name + ") carry no header.stamp_ns");
+    }
+    lat.push_back(double(r.recv_ns - stamp) * 1e-6);
+  }
+  ftypes::DynamicDataFactory::get_instance()->delete_data(data);
+  if (lat.empty()) {
+    std::cerr << "cellctl: no sample of " << t.name << " could be decoded" << std::endl;
+    return 1;
+  }
+  double mean = 0;
+  for (double v : lat) mean += v;
+  mean /= double(lat.size());
+  std::printf("%s: latency [ms] (reception - header.stamp_ns, %zu samples): mean %.3f p50 %.3f p99 %.3f max %.3f\n",
+              t.name.c_str(), lat.size(), mean, percentile(lat, 50), percentile(lat, 99),
+              *std::max_element(lat.begin(), lat.end()));
+  std::fflush(stdout);
+  return 0;
+}
+
+// ---- record -------------------------------------------------------------------------
+
+int cmd_record(const IntrospectionArgs& a) {
+  const Flags f = parse_flags(a, "FILE", {"--topics", "--duration", "--wait"});
+  const auto wanted = f.list("--topics");
+  const double duration = f.number("--duration", 0, 0, 1e9);  // 0: until SIGINT/SIGTERM
+  const double wait_s = f.number("--wait", wanted.empty() ? 2.0 : 5.0, 0.1, 3600);
+  if (access(f.positional.c_str(), F_OK) == 0) throw UsageError("record: " + f.positional + " already exists");
+
+  ix::Graph g(a.domain, "cellctl-record", a.profiles);
+  g.set_builtin_types(a.builtin_types);
+  std::map<std::string, ix::TopicInfo> chosen;
+  if (wanted.empty()) {
+    sleep_for(ms(wait_s));
+  } else {
+    for (const auto& name : wanted) chosen[name] = find_topic(a, g, name, wait_s);
+  }
+  ix::BagWriter bag(f.positional, a.domain);
+  Collector c;
+  std::map<std::string, int64_t> ids;
+  std::vector<fdds::DataReader*> readers;
+  auto* factory = ftypes::TypeObjectFactory::get_instance();
+
+  auto add = [&](const ix::TopicInfo& t) {
+    ix::BagTopic bt;
+    bt.name = t.name;
+    bt.type_name = t.type_name;
+    bt.reliable = t.reliable;
+    bt.transient_local = t.transient_local;
+    if (t.type_id) bt.type_identifier = ix::to_cdr(*t.type_id);
+    if (t.type_obj) bt.type_object = ix::to_cdr(*t.type_obj);
+    if (t.type_info) bt.type_information = ix::to_cdr(*t.type_info);
+    const int64_t id = bag.add_topic(bt);
+    ids[t.name] = id;
+    readers.push_back(raw_reader(g, t, true, c, id));
+    std::cerr << "recording " << t.name << " (" << t.type_name << ")" << std::endl;
+    // the type's definition and what it depends on, so that a player can announce it
+    auto rt = g.resolve(t, std::chrono::milliseconds(500));
+    if (rt.type) bag.set_type_idl(id, ix::describe(rt.type));
+    if (t.type_info) {
+      for (const auto& d : t.type_info->complete().dependent_typeids()) {
+        const auto& tid = d.type_id();
+        if (const auto* obj = factory->get_type_object(&tid))
+          bag.add_type({factory->get_type_name(&tid), ix::to_cdr(tid), ix::to_cdr(*obj)});
+      }
+    }
+    bag.commit();
+  };
+  for (const auto& [name, t] : chosen) add(t);
+
+  uint64_t n = 0;
+  const auto start = Clock::now();
+  auto last_scan = start;
+  while (!stop_requested() && (duration == 0 || Clock::now() - start < ms(duration))) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (wanted.empty() && Clock::now() - last_scan > std::chrono::milliseconds(500)) {
+      last_scan = Clock::now();
+      for (const auto& [name, t] : g.topics())
+        if (t.writers > 0 && !ids.count(name)) add(t);
+    }
+    for (auto& r : c.drain()) {
+      bag.append({r.topic_id, r.recv_ns, r.source_ns, std::move(r.bytes)});
+      ++n;
+    }
+    bag.commit();  // at least every ~50 ms: a killed recorder loses at most that
+  }
+  for (auto* r : readers) g.subscriber()->delete_datareader(r);
+  for (auto& r : c.drain()) {
+    bag.append({r.topic_id, r.recv_ns, r.source_ns, std::move(r.bytes)});
+    ++n;
+  }
+  bag.commit();
+  std::cerr << "recorded " << n << " samples of " << ids.size() << " topic(s) to " << f.positional << std::endl;
+  return 0;
+}
+
+// ---- play ---------------------------------------------------------------------------
+
+int cmd_play(const IntrospectionArgs& a) {
+  const Flags f = parse_flags(a, "FILE", {"--rate", "--topics", "--wait"}, {"--loop"});
+  const double rate = f.number("--rate", 1.0, 1e-3, 1e3);
+  const double wait_s = f.number("--wait", 2.0, 0, 3600);
+  const bool loop = f.has("--loop");
+  const auto wanted = f.list("--topics");
+  ix::BagReader bag(f.positional);
+  auto topics = bag.topics();
+  std::vector<ix::BagTopic> chosen;
+  for (const auto& name : wanted) {
+    auto it = std::find_if(topics.begin(), topics.end(), [&](const ix::BagTopic& t) { return t.name == name; });
+    if (it == topics.end()) {
+      std::string have;
+      for (const auto& t : topics) have += (have.empty() ? "" : ", ") + t.name;
+      throw UsageError("play: " + f.positional + " has no topic '" + name + "' (it has: " + have + ")");
+    }
+    chosen.push_back(*it);
+  }
+  if (wanted.empty()) chosen = topics;
+  std::vector<int64_t> ids;
+  for (const auto& t : chosen) ids.push_back(t.id);
+  const auto samples = bag.samples(ids);
+  if (samples.empty()) {
+    std::cerr << "cellctl: nothing to play in " << f.positional << std::endl;
+    return 1;
+  }
+
+  ix::Graph g(a.domain, "cellctl-play", a.profiles);
+  // the recorded type descriptions, so that readers (and cellctl echo) can decode
+  auto* factory = ftypes::TypeObjectFactory::get_instance();
+  for (const auto& bt : bag.types()) {
+    ftypes::TypeIdentifier id;
+    ftypes::TypeObject obj;
+    if (ix::from_cdr(bt.type_identifier, id) && ix::from_cdr(bt.type_object, obj))
+      factory->add_type_object(bt.type_name, &id, &obj);
+  }
+  std::map<int64_t, fdds::DataWriter*> writers;
+  for (const auto& t : chosen) {
+    size_t max_size = 64;
+    for (const auto& s : samples)
+      if (s.topic_id == t.id) max_size = std::max(max_size, s.data.size());
+    ix::RawPubSubType* raw = nullptr;
+    fdds::Topic* topic = raw_topic(g, t.name, t.type_name, static_cast<uint32_t>(max_size), &raw);
+    ftypes::TypeIdentifier id;
+    ftypes::TypeObject obj;
+    ftypes::TypeInformation info;
+    if (raw && ix::from_cdr(t.type_identifier, id) && ix::from_cdr(t.type_object, obj)) {
+      factory->add_type_object(t.type_name, &id, &obj);
+      raw->type_identifier(fdds::TypeIdV1(id));
+      raw->type_object(fdds::TypeObjectV1(obj));
+    }
+    if (raw && ix::from_cdr(t.type_information, info)) raw->type_information(fdds::xtypes::TypeInformation(info));
+    fdds::DataWriterQos q;
+    q.reliability().kind = t.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+    q.durability().kind = t.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = t.transient_local ? 1 : 64;
+    q.data_sharing().off();
+    q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    auto* w = g.publisher()->create_datawriter(topic, q);
+    if (!w) throw ix::IntrospectionError("cannot create a writer on " + t.name);
+    writers[t.id] = w;
+  }
+  // give subscribers the time to match (each writer, at most --wait), then a little more
+  // so that their side of the match is done too
+  const auto until = Clock::now() + ms(wait_s);
+  bool all = false;
+  while (!all && Clock::now() < until && !stop_requested()) {
+    all = true;
+    for (auto& [id, w] : writers) {
+      fdds::PublicationMatchedStatus st;
+      w->get_publication_matched_status(st);
+      all = all && st.current_count > 0;
+    }
+    if (!all) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (all) sleep_for(std::chrono::milliseconds(300));
+
+  uint64_t n = 0;
+  do {
+    const auto start = Clock::now();
+    const int64_t t0 = samples.front().recv_ns;
+    ix::RawSample s;
+    for (const auto& rec : samples) {
+      if (stop_requested()) break;
+      const auto at = start + std::chrono::nanoseconds(static_cast<int64_t>(double(rec.recv_ns - t0) / rate));
+      std::this_thread::sleep_until(at);
+      s.bytes = rec.data;
+      if (writers[rec.topic_id]->write(&s)) ++n;
+    }
+  } while (loop && !stop_requested());
+  for (auto& [id, w] : writers) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  for (auto& [id, w] : writers) g.publisher()->delete_datawriter(w);
+  std::cerr << "played " << n << " samples of " << writers.size() << " topic(s) from " << f.positional << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+bool is_introspection_command(const std::string& c) {
+  return c == "topics" || c == "echo" || c == "rate" || c == "latency" || c == "record" || c == "play";
+}
+
+int run_introspection(const IntrospectionArgs& a) {
+  try {
+    if (a.command == "topics") return cmd_topics(a);
+    if (a.command == "echo") return cmd_echo(a);
+    if (a.command == "rate") return cmd_rate(a);
+    if (a.command == "latency") return cmd_latency(a);
+    if (a.command == "record") return cmd_record(a);
+    if (a.command == "play") return cmd_play(a);
+  } catch (const UsageError& e) {
+    std::cerr << "cellctl: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "cellctl: " << e.what() << std::endl;
+    return 2;
+  }
+  std::cerr << "cellctl: unknown command '" << a.command << "'" << std::endl;
+  return 2;
+}
+
+}  // namespace cell::cellctl

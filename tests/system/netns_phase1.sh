@@ -1,0 +1,240 @@
+#!/usr/bin/env bash
+# System test: the cell on two "hosts" joined by a network and nothing else. Two network
+# namespaces, A and B, joined only by a veth pair (vethA 10.203.0.1 <-> vethB 10.203.0.2, the
+# addresses exist only inside the namespaces); each side also has its own /dev/shm (a private
+# directory bound over it), so the two sides cannot share memory. cell-sim, cell-sensor and
+# cell-motion run in A, cell-force and cellctl in B, every process with the UDP-only profile
+# generated for its side from deploy/dds/profiles-udp.xml, then from
+# deploy/dds/profiles-discovery-server.xml (the server, `fastdds discovery`, in A).
+#
+# For each profile: Phase 1 (wait-ready, move, active compliance) must succeed; the byte
+# counters of vethB must have grown by megabytes both ways; no Fast DDS shared-memory or
+# data-sharing file may appear in either /dev/shm; with the discovery server, no multicast
+# packet may reach vethB. Then, with the discovery server: cutting the link (vethB down) during
+# a move must fail the task on B's side (no wrench) and stop the robot on A's side (cell-motion
+# reports a command timeout).
+#
+#   netns_phase1.sh BUILD_DIR
+# Exit 77 (skipped) only where this machine cannot create network namespaces.
+set -uo pipefail
+[[ $# -eq 1 ]] || { echo "usage: $0 BUILD_DIR"; exit 2; }
+build="$(cd "$1" && pwd)" || exit 2
+src="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+t0=$SECONDS
+
+skip() { echo "SKIPPED: $*"; exit 77; }
+fail() { echo "FAILED: $*"; dump; exit 1; }
+note() { printf '[%3ds] %s\n' $((SECONDS - t0)) "$*"; }
+
+[[ $(id -u) -eq 0 ]] || skip "needs root to create network namespaces"
+command -v ip >/dev/null || skip "ip (iproute2) not installed"
+command -v unshare >/dev/null || fail "unshare (util-linux) not installed"
+command -v fastdds >/dev/null || fail "fastdds (package fastdds-tools) not installed: needed for the discovery server"
+for b in cell-sim cell-sensor cell-motion cell-force cellctl; do
+  [[ -x "$build/services/$b" ]] || fail "$build/services/$b not built"
+done
+
+work="$(mktemp -d /tmp/cell-netns.XXXXXX)"
+nsA="cell-a-$$"
+nsB="cell-b-$$"
+addrA=10.203.0.1
+addrB=10.203.0.2
+ds_port=11811
+# a private DDS domain per run (1..200), as the other multi-process tests
+domain=$((1 + ($$ * 7 + 3) % 200))
+config="$src/deploy/config/cell-sim.yaml"
+declare -A pid=()   # name -> pid of every process started here
+nets_made=0
+
+stop_one() {  # SIGTERM, up to 5 s, then SIGKILL; sets $rc to the exit code
+  local p=$1
+  rc=0
+  kill -TERM "$p" 2>/dev/null || { wait "$p" 2>/dev/null; rc=$?; return; }
+  for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
+  if kill -0 "$p" 2>/dev/null; then kill -KILL "$p" 2>/dev/null; fi
+  wait "$p" 2>/dev/null
+  rc=$?
+}
+# `fastdds discovery` is a Python wrapper that runs fast-discovery-server as its child and
+# leaves it running when it gets SIGTERM itself: stop the child first, by its pid
+stop_server() {
+  local c
+  [[ -n "${pid[discovery-server]:-}" ]] || return 0
+  for c in $(pgrep -P "${pid[discovery-server]}"); do kill -TERM "$c" 2>/dev/null; done
+  stop_one "${pid[discovery-server]}"
+  unset 'pid[discovery-server]'
+}
+cleanup() {
+  local name ns p
+  stop_server
+  for name in "${!pid[@]}"; do stop_one "${pid[$name]}"; done
+  pid=()
+  if ((nets_made)); then
+    # anything still inside our namespaces was started by this script
+    for ns in "$nsA" "$nsB"; do
+      for p in $(ip netns pids "$ns" 2>/dev/null); do kill -KILL "$p" 2>/dev/null; done
+    done
+    sleep 0.2
+    ip netns del "$nsA" 2>/dev/null   # deleting a namespace deletes its end of the veth
+    ip netns del "$nsB" 2>/dev/null
+  fi
+  rm -rf "$work"
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+dump() {
+  local f
+  for f in "$work"/*.log; do
+    [[ -e "$f" ]] || continue
+    echo "--- ${f##*/} (last lines)"
+    tail -15 "$f"
+  done
+}
+
+# --- the two hosts and the wire ---------------------------------------------------------
+ip netns add "$nsA" 2>"$work/netns.err" || skip "cannot create a network namespace: $(cat "$work/netns.err")"
+nets_made=1
+ip netns add "$nsB" || fail "ip netns add $nsB"
+# unique names while in the host's namespace, renamed once inside
+ip link add "cva$$" type veth peer name "cvb$$" || fail "cannot create a veth pair"
+ip link set "cva$$" netns "$nsA" || fail "move veth to $nsA"
+ip link set "cvb$$" netns "$nsB" || fail "move veth to $nsB"
+ip -n "$nsA" link set "cva$$" name vethA || fail "rename vethA"
+ip -n "$nsB" link set "cvb$$" name vethB || fail "rename vethB"
+for ns in "$nsA" "$nsB"; do
+  # no IPv6 on the wire: the multicast counter then counts DDS discovery only
+  ip netns exec "$ns" sysctl -qw net.ipv6.conf.all.disable_ipv6=1 net.ipv6.conf.default.disable_ipv6=1
+  ip -n "$ns" link set lo up || fail "lo up in $ns"
+done
+ip -n "$nsA" addr add "$addrA/30" dev vethA || fail "address on vethA"
+ip -n "$nsB" addr add "$addrB/30" dev vethB || fail "address on vethB"
+ip -n "$nsA" link set vethA up || fail "vethA up"
+ip -n "$nsB" link set vethB up || fail "vethB up"
+mkdir -p "$work/shm-a" "$work/shm-b" "$work/shm-ds"
+note "namespaces $nsA ($addrA) and $nsB ($addrB) joined by vethA-vethB; domain $domain"
+
+# --- the profiles of each host, from the templates (Fast DDS 2.9 expands no variables) ---
+sed "s/CELL_HOST_ADDRESS/$addrA/" "$src/deploy/dds/profiles-udp.xml" >"$work/udp-a.xml"
+sed "s/CELL_HOST_ADDRESS/$addrB/" "$src/deploy/dds/profiles-udp.xml" >"$work/udp-b.xml"
+for side in a b; do
+  [[ $side == a ]] && addr=$addrA || addr=$addrB
+  sed -e "s/CELL_HOST_ADDRESS/$addr/" -e "s/CELL_DISCOVERY_SERVER_ADDRESS/$addrA/" \
+    "$src/deploy/dds/profiles-discovery-server.xml" >"$work/ds-$side.xml"
+done
+if grep -q 'CELL_[A-Z_]*ADDRESS' "$work"/*.xml; then fail "a placeholder was left in a generated profile"; fi
+grep -q "<port>$ds_port</port>" "$work/ds-b.xml" || fail "the discovery server port in the profile is not $ds_port"
+
+# in namespace NS with SHMDIR as its /dev/shm (private mount namespace): run the rest
+in_host() {
+  local ns=$1 shm=$2
+  shift 2
+  ip netns exec "$ns" unshare --mount --propagation private \
+    sh -c 'mount --bind "$0" /dev/shm && exec "$@"' "$shm" "$@"
+}
+start() {  # start NS SHMDIR PROFILE NAME: a service in the background
+  local ns=$1 shm=$2 prof=$3 name=$4
+  in_host "$ns" "$shm" env CELL_DOMAIN="$domain" CELL_CONFIG="$config" \
+    "$build/services/$name" --profiles "$prof" >>"$work/$name.log" 2>&1 &
+  pid[$name]=$!
+}
+stop() {  # stop NAME...: SIGTERM, and each must exit 0
+  local name
+  for name in "$@"; do
+    stop_one "${pid[$name]}"
+    unset "pid[$name]"
+    [[ $rc -eq 0 ]] || fail "$name did not stop cleanly on SIGTERM (exit $rc)"
+  done
+}
+ctl_b() {  # cellctl on host B
+  in_host "$nsB" "$work/shm-b" env CELL_DOMAIN="$domain" CELL_CONFIG="$config" \
+    "$build/services/cellctl" --profiles "$work/$profile-b.xml" "$@"
+}
+stat_b() { ip netns exec "$nsB" cat "/sys/class/net/vethB/statistics/$1"; }
+shm_files() { find "$work/shm-a" "$work/shm-b" -mindepth 1 2>/dev/null; }
+
+phase1() {
+  ctl_b task move x=0.552 y=0 z=0.065 theta=0 --timeout 60 >"$work/move.out" 2>&1 ||
+    { cat "$work/move.out"; return 1; }
+  cat "$work/move.out"
+  ctl_b task active-compliance seat_z=0.04 --timeout 60 >"$work/ac.out" 2>&1 ||
+    { cat "$work/ac.out"; return 1; }
+  cat "$work/ac.out"
+}
+
+start_cell() {
+  start "$nsA" "$work/shm-a" "$work/$profile-a.xml" cell-sim
+  start "$nsA" "$work/shm-a" "$work/$profile-a.xml" cell-sensor
+  start "$nsA" "$work/shm-a" "$work/$profile-a.xml" cell-motion
+  start "$nsB" "$work/shm-b" "$work/$profile-b.xml" cell-force
+  ctl_b wait-ready --timeout 60 || fail "[$profile] the cell was not ready within 60 s"
+}
+
+run_phase1() {  # run_phase1 PROFILE
+  profile=$1
+  local rx0 tx0 mc0 rx tx mc t
+  rx0=$(stat_b rx_bytes) tx0=$(stat_b tx_bytes) mc0=$(stat_b multicast)
+  start_cell
+  note "[$profile] cell ready: cell-sim, cell-sensor, cell-motion in A; cell-force, cellctl in B"
+  t=$SECONDS
+  phase1 || fail "[$profile] Phase 1 over UDP"
+  rx=$(( $(stat_b rx_bytes) - rx0 )) tx=$(( $(stat_b tx_bytes) - tx0 )) mc=$(( $(stat_b multicast) - mc0 ))
+  note "[$profile] Phase 1 succeeded in $((SECONDS - t)) s; vethB received $((rx / 1024)) KiB (A->B: wrench, robot state), sent $((tx / 1024)) KiB (B->A: commands), $mc multicast packets received"
+  # A->B carries the 1 kHz wrench and robot state, B->A the 1 kHz motion commands
+  ((rx > 2 * 1024 * 1024)) || fail "[$profile] only $rx bytes reached B over the veth: the data did not cross the link"
+  ((tx > 1024 * 1024)) || fail "[$profile] only $tx bytes left B over the veth: the commands did not cross the link"
+  if [[ $profile == ds ]]; then
+    ((mc == 0)) || fail "[ds] $mc multicast packets reached B: discovery did not go through the server alone"
+  else
+    ((mc > 0)) || fail "[udp] no multicast packet reached B: how did SIMPLE discovery work?"
+  fi
+  [[ -z "$(shm_files)" ]] || fail "[$profile] Fast DDS used shared memory: $(shm_files | tr '\n' ' ')"
+}
+
+# --- 1. SIMPLE discovery (multicast) with profiles-udp.xml -------------------------------
+run_phase1 udp
+stop cell-force cell-motion cell-sensor cell-sim
+note "[udp] every service stopped cleanly"
+
+# --- 2. discovery server with profiles-discovery-server.xml ------------------------------
+# the server has a /dev/shm of its own (fastdds discovery keeps its default transports)
+in_host "$nsA" "$work/shm-ds" fastdds discovery -i 0 -l "$addrA" -p "$ds_port" >>"$work/discovery-server.log" 2>&1 &
+pid[discovery-server]=$!
+for _ in $(seq 50); do
+  grep -q "Server is running" "$work/discovery-server.log" && break
+  kill -0 "${pid[discovery-server]}" 2>/dev/null || fail "the discovery server exited"
+  sleep 0.1
+done
+note "[ds] discovery server 44.53.00.5f.45.50.52.4f.53.49.4d.41 on $addrA:$ds_port (in A)"
+run_phase1 ds
+
+# --- 3. cut the link during a task: the task fails, the robot stops ---------------------
+# a fresh scene (the plug is on the pins now): restart the simulator, wait for the cell
+stop cell-sim
+start "$nsA" "$work/shm-a" "$work/ds-a.xml" cell-sim
+ctl_b wait-ready --timeout 60 || fail "[cut] the cell was not ready after restarting cell-sim"
+motion_lines=$(wc -l <"$work/cell-motion.log")
+ctl_b task move x=0.552 y=0 z=0.065 theta=0 --timeout 30 >"$work/cut.out" 2>&1 &
+ctl=$!
+sleep 1.0
+kill -0 "$ctl" 2>/dev/null || { cat "$work/cut.out"; fail "[cut] the move ended before the link was cut"; }
+ip -n "$nsB" link set vethB down || fail "vethB down"
+t_cut=$(date +%s.%N)
+wait "$ctl"
+ctl_rc=$?
+t_end=$(date +%s.%N)
+cat "$work/cut.out"
+[[ $ctl_rc -eq 1 ]] || fail "[cut] cellctl exited $ctl_rc after the link was cut, expected 1 (task failed)"
+grep -q "failed: no wrench" "$work/cut.out" || fail "[cut] the task did not fail for want of wrenches"
+timeout_line=$(tail -n +"$((motion_lines + 1))" "$work/cell-motion.log" | grep -m1 "no command for")
+[[ -n "$timeout_line" ]] || fail "[cut] cell-motion did not report a command timeout"
+# the servo stops after motion.command_timeout (20 ms) without a command; allow a few periods
+waited_ms=$(sed -n 's/.*no command for \([0-9.]*\) ms.*/\1/p' <<<"$timeout_line")
+awk -v w="$waited_ms" 'BEGIN { exit !(w != "" && w <= 25) }' ||
+  fail "[cut] cell-motion stopped after $waited_ms ms without commands, more than 25 ms"
+note "[cut] link cut: cellctl (B) saw the task fail $(awk -v a="$t_cut" -v b="$t_end" 'BEGIN { printf "%.2f", b - a }') s after the cut; cell-motion (A): ${timeout_line##*] }"
+[[ -z "$(shm_files)" ]] || fail "[cut] Fast DDS used shared memory: $(shm_files | tr '\n' ' ')"
+stop cell-force cell-motion cell-sensor cell-sim
+stop_server
+
+echo "PASSED: Phase 1 across two network namespaces over UDP (multicast and discovery server), link cut stops the robot ($((SECONDS - t0)) s)"
