@@ -302,11 +302,11 @@ int run(const ServiceArgs& args) {
   ConfigNode root = ConfigNode::load_file(args.config_path);
   ConfigNode section = root.section("force");
   const control::ForceConfig config = control::force_config_from_config(section);
-  const RealtimeOptions realtime = realtime_options_from_config(section);
+  // before the participant, so that the DDS threads inherit the scheduling and affinity
+  apply_realtime_or_throw(realtime_options_from_config(section));
   section.finish();
   cell::dds::Participant participant(args.domain, "cell-force", args.profiles_path);
   ForceService service(config, participant);
-  apply_realtime_or_throw(realtime);
   std::string names;
   for (const auto& n : control::strategy_names()) names += (names.empty() ? "" : ", ") + n;
   log_info("ready; strategies: " + names);

@@ -60,11 +60,12 @@ int run(const ServiceArgs& args) {
   robot.finish();
   ConfigNode section = root.section("motion");
   const motion::ServoConfig servo_config = motion::servo_config_from_config(section);
+  // before the participant, so that the DDS threads inherit the scheduling and affinity
+  apply_realtime_or_throw(realtime_options_from_config(section));
 
   cell::dds::Participant participant(args.domain, "cell-motion", args.profiles_path);
   drivers::DriverContext ctx{&participant};
   auto arm = drivers::make_arm(section, ctx);
-  const RealtimeOptions realtime = realtime_options_from_config(section);
   section.finish();
 
   cell::dds::Reader<msg::MotionCommandPubSubType> commands(participant, topics::kRobotCommand, qos::kCommandReader);
@@ -81,11 +82,16 @@ int run(const ServiceArgs& args) {
   uint64_t seq = 0;
   std::string last_reason;
   motion::Mode last_mode = servo.mode();
-  apply_realtime_or_throw(realtime);
-  PeriodicTimer timer(static_cast<int64_t>(servo_config.period * 1e9));
+  // A cycle runs as soon as a command arrives (the command was computed from a wrench
+  // measured moments ago: waiting for a free-running tick would add up to one period),
+  // and otherwise one period after the previous cycle, so that holding, timeouts and
+  // the state stream go on without commands.
+  const int64_t period_ns = static_cast<int64_t>(servo_config.period * 1e9);
+  int64_t next_cycle_ns = monotonic_ns() + period_ns;
 
   while (!stop_requested()) {
-    timer.wait();
+    const int64_t wait_ns = next_cycle_ns - monotonic_ns();
+    if (wait_ns > 0) commands.wait(std::chrono::nanoseconds(wait_ns));
     notify_watchdog();
     const int64_t now = monotonic_ns();
     if (arm->read_state(arm_state)) servo.on_joint_state(arm_state.q, arm_state.qd, now);
@@ -116,6 +122,7 @@ int run(const ServiceArgs& args) {
     state.answered_wrench_seq(servo.answered_wrench_seq());
     if (servo.applied_new_command()) state.command_applied_ns(realtime_ns());
     state_writer.write(state);
+    next_cycle_ns = now + period_ns;
   }
   notify_stopping();
   log_info("stopping (the arm holds its last set-point)");

@@ -29,11 +29,12 @@ int run(const ServiceArgs& args) {
   ConfigNode section = root.section("sensor");
   const sensing::PipelineConfig pipeline_config = sensing::pipeline_config_from_config(section);
   const double stale_timeout = section.number("stale_timeout", 1e-3, 1.0);
+  // before the participant, so that the DDS threads inherit the scheduling and affinity
+  apply_realtime_or_throw(realtime_options_from_config(section));
 
   cell::dds::Participant participant(args.domain, "cell-sensor", args.profiles_path);
   drivers::DriverContext ctx{&participant};
   auto driver = drivers::make_force_sensor(section, ctx);
-  const RealtimeOptions realtime = realtime_options_from_config(section);
   section.finish();
 
   cell::dds::Writer<msg::WrenchPubSubType> wrench_writer(participant, topics::kWrench, qos::kStreamWriter);
@@ -43,7 +44,6 @@ int run(const ServiceArgs& args) {
   log_info("driver " + driver->description() + ", sensor yaw " +
            std::to_string(pipeline_config.sensor_yaw * 180.0 / M_PI) + " deg, taring over " +
            std::to_string(pipeline_config.tare_samples) + " samples");
-  apply_realtime_or_throw(realtime);
   notify_ready("acquiring");
 
   msg::Wrench out;

@@ -29,7 +29,8 @@ int run(const ServiceArgs& args) {
   ConfigNode root = ConfigNode::load_file(args.config_path);
   ConfigNode section = root.section("sim");
   const std::string base_dir = std::filesystem::path(args.config_path).parent_path().string();
-  const RealtimeOptions realtime = realtime_options_from_config(section);
+  // before the participant, so that the DDS threads inherit the scheduling and affinity
+  apply_realtime_or_throw(realtime_options_from_config(section));
   const sim::SimConfig config = sim::sim_config_from_config(section, base_dir);
 
   auto model = std::make_shared<const sim::SceneModel>(config.scene_path);
@@ -48,7 +49,6 @@ int run(const ServiceArgs& args) {
   msg::JointState joints;
   msg::RawWrench raw;
   uint64_t seq = 0;
-  apply_realtime_or_throw(realtime);
   PeriodicTimer timer(static_cast<int64_t>(config.tick_period * 1e9));
   LogThrottle late_log(std::chrono::seconds(5));
 
@@ -66,14 +66,7 @@ int run(const ServiceArgs& args) {
     cell.tick();
     const int64_t stamp = realtime_ns();
     ++seq;
-    const sim::Vec4 q = cell.joint_position(), qd = cell.joint_velocity();
-    joints.header().seq(seq);
-    joints.header().stamp_ns(stamp);
-    for (int i = 0; i < 4; ++i) {
-      joints.position()[i] = q(i);
-      joints.velocity()[i] = qd(i);
-    }
-    joint_writer.write(joints);
+    // the wrench first: it is on the control loop's critical path
     const sim::RawReading r = cell.read_sensor();
     raw.header().seq(seq);
     raw.header().stamp_ns(stamp);
@@ -82,6 +75,14 @@ int run(const ServiceArgs& args) {
       raw.torque()[i] = r.torque(i);
     }
     raw_writer.write(raw);
+    const sim::Vec4 q = cell.joint_position(), qd = cell.joint_velocity();
+    joints.header().seq(seq);
+    joints.header().stamp_ns(stamp);
+    for (int i = 0; i < 4; ++i) {
+      joints.position()[i] = q(i);
+      joints.velocity()[i] = qd(i);
+    }
+    joint_writer.write(joints);
     if (timer.last_lateness_ns() > 1000000 && late_log.allow())
       log_warn("tick late by " + std::to_string(timer.last_lateness_ns() / 1000) + " us (" +
                std::to_string(timer.overruns()) + " overruns so far)");

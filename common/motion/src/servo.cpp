@@ -147,7 +147,7 @@ bool Servo::step_target(const Pose& next) {
   // Joint speed limits: slow the whole step down rather than distort the path.
   double ratio = 1.0;
   const auto& g = kin_.geometry();
-  for (int i = 0; i < 4; ++i) ratio = std::max(ratio, std::abs(ik.q(i) - q_set_(i)) / (g.qd_max(i) * config_.period));
+  for (int i = 0; i < 4; ++i) ratio = std::max(ratio, std::abs(ik.q(i) - q_set_(i)) / (g.qd_max(i) * dt_));
   Pose reached = next;
   if (ratio > 1.0) {
     Pose diff = next - target_;
@@ -193,7 +193,15 @@ SetPoint Servo::cycle(int64_t now_ns) {
     applied_new_ = true;
     command_pending_ = false;
   }
-  const double dt = config_.period;
+  // The cycle may run early (as soon as a command arrives) or late (a late wake-up):
+  // integrate over the time actually elapsed, within [0.1, 2] periods.
+  double dt = config_.period;
+  if (last_cycle_ns_ != 0) {
+    dt = double(now_ns - last_cycle_ns_) * 1e-9;
+    dt = std::min(std::max(dt, 0.1 * config_.period), 2.0 * config_.period);
+  }
+  last_cycle_ns_ = now_ns;
+  dt_ = dt;
   if (mode_ == Mode::twist) {
     Eigen::Vector4d v = command_.twist;
     const double lin = v.head<3>().norm();

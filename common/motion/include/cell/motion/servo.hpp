@@ -89,8 +89,9 @@ class Servo {
   void on_joint_state(const Joints& q, const Joints& qd, int64_t now_ns);
   /// Returns true if accepted; false if rejected (robot stopped, reason set).
   bool on_command(const ServoCommand& c, int64_t now_ns);
-  /// One servo cycle: the set-point to send now. Never allocates except when a fault
-  /// message is written.
+  /// One servo cycle: the set-point to send now. Call it every period, or earlier when a
+  /// command arrives: motion is integrated over the time since the previous cycle (0.1 to
+  /// 2 periods). Never allocates except when a fault message is written.
   SetPoint cycle(int64_t now_ns);
 
   Mode mode() const { return mode_; }
@@ -118,6 +119,8 @@ class Servo {
   std::string reason_ = "no joint state from the arm yet";
   bool have_state_ = false;
   int64_t state_ns_ = 0;
+  int64_t last_cycle_ns_ = 0;
+  double dt_ = 0.001;  ///< [s] integration step of the current cycle
   Joints q_meas_ = Joints::Zero(), qd_meas_ = Joints::Zero();
   Joints q_set_ = Joints::Zero(), q_set_prev_ = Joints::Zero();
   Pose target_ = Pose::Zero();
