@@ -60,11 +60,16 @@ force:
     guarded:
       speed: 0.01
       force: 100
+      seat_z: 0.04                   # [m] TCP height of the seated plug (scene: top of the front part)
     active-compliance:
+      seat_z: 0.04
       force_z: 100
       gain_xy: 0.002
       gain_z: 0.0001
       max_speed: 0.01
+
+task:                                # the nominal task of this cell (cell-eval, demo)
+  start: [0.55, 0.0, 0.065, 0.0]     # plug 10 mm above the pins' heads, on their axis
 
 learn:
   directory: runs                    # relative: under $STATE_DIRECTORY (systemd) or the working directory

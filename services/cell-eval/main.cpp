@@ -1,0 +1,360 @@
+// cell-eval: runs a phase of the assembly with one or more strategies in one process
+// against the simulator (the services' own components, no DDS), over a grid of start
+// errors, with repeated random trials, and tabulates the success rate. The same seed gives
+// the same table, whatever the number of worker threads.
+//
+//   cell-eval --phase 1 --strategy guarded,active-compliance --offset-mm 0:6:0.5 --trials 20 --seed 7
+//   cell-eval --phase 3 --variant dust --strategy active-compliance --offset-mm 0,2
+//   cell-eval --phase 1 --strategy active-compliance --sweep gain_xy=0.001:0.004:0.001
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cell/control/strategy.hpp"
+#include "cell/core/config.hpp"
+#include "cell/core/log.hpp"
+#include "cell/evaluation/in_process_cell.hpp"
+#include "cell/sim/cell_sim.hpp"
+
+using namespace cell;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kUsage =
+    "usage: cell-eval --phase N --strategy NAME[,NAME...] [options]\n"
+    "  --phase N            1 plug, 2 filter, 3 pump motor, 4 screwing\n"
+    "  --variant NAME       clean (default) or dust (phase 3)\n"
+    "  --config FILE        cell configuration (default: the phase's file in deploy/config)\n"
+    "  --strategy LIST      comma-separated strategy names (as in task requests)\n"
+    "  --offset-mm SPEC     lateral start errors [mm]: A:B:STEP or A,B,C (default 0)\n"
+    "  --angle-deg SPEC     orientation start errors [deg], same syntax (default 0)\n"
+    "  --trials N           random trials per start error (default 20)\n"
+    "  --seed S             seed of the start errors and the sensor noise (default 1)\n"
+    "  --param NAME=VALUE   strategy parameter for every run (repeatable)\n"
+    "  --sweep NAME=SPEC    sweep a strategy parameter (repeatable: the grid of all)\n"
+    "  --timeout S          simulated time limit of one trial (default 90)\n"
+    "  --jobs N             worker threads (default: the number of cores)\n"
+    "  --csv FILE           write the table as CSV\n"
+    "  --png FILE           plot the success rate against the offset (python3-matplotlib)\n"
+    "Each trial moves the tool, in free space, to the phase's start pose plus a lateral\n"
+    "error of the given size in a random direction and an orientation error of random sign,\n"
+    "then runs the strategy.";
+
+[[noreturn]] void usage_error(const std::string& what) {
+  std::cerr << "cell-eval: " << what << "\n" << kUsage << std::endl;
+  std::exit(2);
+}
+
+double parse_number(const std::string& text, const std::string& what) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(v)) usage_error(what + ": '" + text + "' is not a number");
+  return v;
+}
+
+std::vector<double> parse_spec(const std::string& spec, const std::string& what) {
+  std::vector<double> out;
+  if (spec.find(':') != std::string::npos) {
+    std::vector<std::string> parts;
+    std::stringstream ss(spec);
+    for (std::string p; std::getline(ss, p, ':');) parts.push_back(p);
+    if (parts.size() != 3) usage_error(what + ": expected A:B:STEP, got '" + spec + "'");
+    const double a = parse_number(parts[0], what), b = parse_number(parts[1], what), step = parse_number(parts[2], what);
+    if (step <= 0 || b < a) usage_error(what + ": expected A <= B and STEP > 0 in '" + spec + "'");
+    const int n = static_cast<int>(std::floor((b - a) / step + 1e-9)) + 1;
+    if (n > 1000) usage_error(what + ": more than 1000 values in '" + spec + "'");
+    for (int i = 0; i < n; ++i) out.push_back(a + i * step);
+  } else {
+    std::stringstream ss(spec);
+    for (std::string p; std::getline(ss, p, ',');) out.push_back(parse_number(p, what));
+  }
+  if (out.empty()) usage_error(what + ": no values in '" + spec + "'");
+  return out;
+}
+
+std::string default_config(int phase, const std::string& variant) {
+  std::string name = phase == 1 ? "cell-sim.yaml" : "cell-sim-phase" + std::to_string(phase) + ".yaml";
+  if (variant != "clean") name = "cell-sim-phase" + std::to_string(phase) + "-" + variant + ".yaml";
+  for (const std::string& dir : {std::string(CELL_INSTALLED_CONFIG_DIR), std::string(CELL_SOURCE_CONFIG_DIR)}) {
+    const fs::path p = fs::path(dir) / name;
+    if (fs::exists(p)) return p.string();
+  }
+  usage_error("no configuration " + name + " for phase " + std::to_string(phase) + " variant " + variant +
+              " (looked in " CELL_INSTALLED_CONFIG_DIR " and " CELL_SOURCE_CONFIG_DIR "); give --config FILE");
+}
+
+struct Case {
+  std::string strategy;
+  double offset_mm, angle_deg;
+  control::NamedValues params;
+  std::string params_text;
+};
+
+struct Outcome {
+  bool success = false;
+  double time = 0.0, sim_time = 0.0;
+  Eigen::Vector3d peak_force = Eigen::Vector3d::Zero();
+  std::string reason;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  log_set_min_level(LogLevel::warning);
+  int phase = 0;
+  std::string variant = "clean", config_path, csv_path, png_path;
+  std::vector<std::string> strategies;
+  std::vector<double> offsets{0.0}, angles{0.0};
+  int trials = 20, jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  uint64_t seed = 1;
+  double timeout = 90.0;
+  control::NamedValues fixed;
+  std::vector<std::pair<std::string, std::vector<double>>> sweeps;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage_error(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage << std::endl;
+      return 0;
+    } else if (a == "--phase") {
+      const double p = parse_number(value(), "--phase");
+      if (p != 1 && p != 2 && p != 3 && p != 4) usage_error("--phase: expected 1, 2, 3 or 4");
+      phase = int(p);
+    } else if (a == "--variant") {
+      variant = value();
+      if (variant != "clean" && variant != "dust") usage_error("--variant: expected clean or dust, got '" + variant + "'");
+    } else if (a == "--config") {
+      config_path = value();
+    } else if (a == "--strategy") {
+      std::stringstream ss(value());
+      for (std::string s; std::getline(ss, s, ',');) strategies.push_back(s);
+    } else if (a == "--offset-mm") {
+      offsets = parse_spec(value(), "--offset-mm");
+    } else if (a == "--angle-deg") {
+      angles = parse_spec(value(), "--angle-deg");
+    } else if (a == "--trials") {
+      const double t = parse_number(value(), "--trials");
+      if (t < 1 || t > 10000 || t != std::floor(t)) usage_error("--trials: expected an integer in [1, 10000]");
+      trials = int(t);
+    } else if (a == "--seed") {
+      const double s = parse_number(value(), "--seed");
+      if (s < 0 || s != std::floor(s)) usage_error("--seed: expected a non-negative integer");
+      seed = uint64_t(s);
+    } else if (a == "--timeout") {
+      timeout = parse_number(value(), "--timeout");
+      if (timeout <= 0) usage_error("--timeout: expected seconds > 0");
+    } else if (a == "--jobs") {
+      const double j = parse_number(value(), "--jobs");
+      if (j < 1 || j > 64 || j != std::floor(j)) usage_error("--jobs: expected an integer in [1, 64]");
+      jobs = int(j);
+    } else if (a == "--param" || a == "--sweep") {
+      const std::string v = value();
+      const auto eq = v.find('=');
+      if (eq == std::string::npos || eq == 0) usage_error(a + ": expected NAME=VALUE, got '" + v + "'");
+      if (a == "--param") fixed.emplace_back(v.substr(0, eq), parse_number(v.substr(eq + 1), a));
+      else sweeps.emplace_back(v.substr(0, eq), parse_spec(v.substr(eq + 1), a));
+    } else if (a == "--csv") {
+      csv_path = value();
+    } else if (a == "--png") {
+      png_path = value();
+    } else {
+      usage_error("unknown argument '" + a + "'");
+    }
+  }
+  if (phase == 0) usage_error("--phase is required");
+  if (strategies.empty()) usage_error("--strategy is required");
+  if (variant == "dust" && phase != 3) usage_error("--variant dust exists for phase 3 only");
+  for (const auto& s : strategies) {
+    try {
+      control::strategy_parameters(s);
+    } catch (const control::ParameterError& e) {
+      usage_error(std::string("--strategy: ") + e.what());
+    }
+  }
+  if (config_path.empty()) config_path = default_config(phase, variant);
+
+  // the cases: strategies x offsets x angles x sweep grid
+  std::vector<Case> cases;
+  std::vector<std::pair<control::NamedValues, std::string>> grid{{fixed, ""}};
+  for (const auto& [name, values] : sweeps) {
+    std::vector<std::pair<control::NamedValues, std::string>> next;
+    for (const auto& [params, text] : grid)
+      for (double v : values) {
+        auto p = params;
+        p.emplace_back(name, v);
+        std::ostringstream t;
+        t << text << (text.empty() ? "" : ";") << name << "=" << v;
+        next.emplace_back(p, t.str());
+      }
+    grid = next;
+  }
+  for (const auto& s : strategies)
+    for (const auto& [params, text] : grid)
+      for (double o : offsets)
+        for (double an : angles) cases.push_back({s, o, an, params, text});
+
+  evaluation::CellConfig config;
+  Pose start;
+  std::shared_ptr<const sim::SceneModel> scene;
+  try {
+    config = evaluation::cell_config_from_file(config_path);
+    ConfigNode root = ConfigNode::load_file(config_path);
+    scene = std::make_shared<const sim::SceneModel>(config.sim.scene_path);
+    const ScaraKinematics kin(config.robot);
+    start = kin.forward(config.sim.initial_joints);
+    if (root.has("task")) {
+      const auto s = root.section("task").numbers<4>("start", -10.0, 10.0);
+      start = Pose(s[0], s[1], s[2], s[3]);
+    }
+    // every parameter must be valid for every strategy before anything runs
+    for (const auto& c : cases) {
+      auto it = config.force.defaults.find(c.strategy);
+      control::make_strategy(c.strategy, it == config.force.defaults.end() ? control::NamedValues{} : it->second,
+                             c.params, c.strategy);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "cell-eval: " << e.what() << std::endl;
+    return 2;
+  }
+
+  // trials in parallel; each trial's randomness depends only on (seed, case, trial)
+  const size_t total = cases.size() * size_t(trials);
+  std::vector<Outcome> outcomes(total);
+  std::atomic<size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::mutex error_mutex;
+  std::string error;
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto worker = [&]() {
+    try {
+      evaluation::InProcessCell cell(config, scene);
+      for (size_t k = next++; k < total && !failed; k = next++) {
+        const Case& c = cases[k / trials];
+        const uint64_t trial_seed = seed * 1000003ULL + k * 7919ULL + 17;
+        std::mt19937_64 rng(trial_seed);
+        const double phi = std::uniform_real_distribution<double>(0, 2 * M_PI)(rng);
+        const double sign = std::bernoulli_distribution(0.5)(rng) ? 1.0 : -1.0;
+        Pose p = start;
+        p(0) += c.offset_mm * 1e-3 * std::cos(phi);
+        p(1) += c.offset_mm * 1e-3 * std::sin(phi);
+        p(3) += sign * c.angle_deg * M_PI / 180.0;
+        Outcome& o = outcomes[k];
+        cell.reset(trial_seed);
+        const auto moved = cell.move_to(p, 0.05, 30.0);
+        if (!moved.succeeded()) {
+          o.reason = "could not reach the start: " + moved.reason;
+          o.sim_time = cell.time();
+          continue;
+        }
+        const auto r = cell.run_task(c.strategy, c.params, timeout);
+        o.success = r.succeeded();
+        o.time = r.time;
+        o.peak_force = r.peak_force;
+        o.reason = r.reason;
+        o.sim_time = cell.time();
+      }
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      error = e.what();
+      failed = true;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (failed) {
+    std::cerr << "cell-eval: " << error << std::endl;
+    return 1;
+  }
+
+  // the table
+  std::ostringstream csv;
+  csv << "phase,strategy,variant,offset_mm,trials,successes,success_rate,angle_deg,params,median_time_s,"
+         "median_peak_fx_N,median_peak_fy_N,median_peak_fz_N,max_peak_fz_N,example_failure\n";
+  std::printf("%-5s %-18s %-7s %9s %9s %7s %9s %8s %8s %8s %8s  %s\n", "phase", "strategy", "variant", "offset_mm",
+              "angle_deg", "trials", "success", "t_med[s]", "Fx_pk", "Fy_pk", "Fz_pk", "params");
+  double sim_total = 0.0;
+  for (size_t ci = 0; ci < cases.size(); ++ci) {
+    const Case& c = cases[ci];
+    int successes = 0;
+    std::vector<double> times, fx, fy, fz;
+    double fz_max = 0.0;
+    std::string failure;
+    for (int t = 0; t < trials; ++t) {
+      const Outcome& o = outcomes[ci * trials + t];
+      sim_total += o.sim_time;
+      if (o.success) {
+        ++successes;
+        times.push_back(o.time);
+      } else if (failure.empty()) {
+        failure = o.reason;
+      }
+      fx.push_back(o.peak_force(0));
+      fy.push_back(o.peak_force(1));
+      fz.push_back(o.peak_force(2));
+      fz_max = std::max(fz_max, o.peak_force(2));
+    }
+    const double rate = double(successes) / trials;
+    std::printf("%-5d %-18s %-7s %9.2f %9.2f %7d %8.0f%% %8.2f %8.1f %8.1f %8.1f  %s\n", phase, c.strategy.c_str(),
+                variant.c_str(), c.offset_mm, c.angle_deg, trials, rate * 100, median(times), median(fx), median(fy),
+                median(fz), c.params_text.c_str());
+    for (auto& ch : failure)
+      if (ch == '"') ch = '\'';
+    char line[1024];
+    std::snprintf(line, sizeof line, "%d,%s,%s,%.3f,%d,%d,%.4f,%.3f,\"%s\",%.3f,%.2f,%.2f,%.2f,%.2f,\"%s\"\n", phase,
+                  c.strategy.c_str(), variant.c_str(), c.offset_mm, trials, successes, rate, c.angle_deg,
+                  c.params_text.c_str(), median(times), median(fx), median(fy), median(fz), fz_max, failure.c_str());
+    csv << line;
+  }
+  std::printf("\n%zu trials in %.1f s wall (%d threads): %.2f trials/s, %.1f s simulated, %.1fx real time\n", total,
+              wall, jobs, double(total) / wall, sim_total, sim_total / wall);
+  if (!csv_path.empty()) {
+    std::FILE* f = std::fopen(csv_path.c_str(), "w");
+    if (!f || std::fputs(csv.str().c_str(), f) < 0 || std::fclose(f) != 0) {
+      std::cerr << "cell-eval: cannot write " << csv_path << std::endl;
+      return 1;
+    }
+  }
+  if (!png_path.empty()) {
+    if (csv_path.empty()) {
+      std::cerr << "cell-eval: --png needs --csv (the plot is made from the table)" << std::endl;
+      return 2;
+    }
+    std::string script;
+    for (const std::string& dir : {std::string(CELL_INSTALLED_SCRIPT_DIR), std::string(CELL_SOURCE_SCRIPT_DIR)})
+      if (fs::exists(fs::path(dir) / "plot_eval.py")) {
+        script = (fs::path(dir) / "plot_eval.py").string();
+        break;
+      }
+    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + csv_path + "' '" + png_path + "'";
+    if (script.empty() || std::system(cmd.c_str()) != 0) {
+      std::cerr << "cell-eval: plotting failed (" << cmd << ")" << std::endl;
+      return 1;
+    }
+  }
+  return 0;
+}
