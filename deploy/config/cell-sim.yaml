@@ -37,7 +37,8 @@ motion:
   driver: sim
   rate_hz: 1000
   command_timeout: 0.02              # [s] no command for this long: the robot stops
-  state_timeout: 0.03                # [s] no joint state for this long: fault
+  state_timeout: 0.1                 # [s] no joint state for this long: fault (the simulator, a
+                                     # process on a shared VM, can be late by tens of ms; a real arm: less)
   max_linear_speed: 0.25             # [m/s]
   max_angular_speed: 3.0             # [rad/s]
   pose_linear_speed: 0.05
@@ -50,8 +51,9 @@ motion:
     z: [0.03, 0.25]                  # [m] TCP height: never below 10 mm under the seat (z = 0.04)
 
 force:
-  wrench_timeout: 0.03               # [s] no wrench for this long: the task fails, robot stopped
-  state_timeout: 0.03                # [s]
+  wrench_timeout: 0.1                # [s] no fresh wrench for this long: the task fails, robot stopped
+                                     # (meanwhile, from 3 ms on, the robot is held still)
+  state_timeout: 0.1                 # [s] no robot state for this long: the task fails
   limits:
     force: 200                       # [N] any |F| above aborts the task
     torque: 20                       # [N*m]

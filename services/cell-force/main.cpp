@@ -50,9 +50,13 @@ class ForceService {
   void spin() {
     while (!stop_requested()) {
       notify_watchdog();
-      const bool got_wrench = wrenches_.wait(std::chrono::milliseconds(2)) && wrenches_.take_latest(wrench_) > 0;
+      // A sample flagged stale or untared is no measurement: the task holds still as if
+      // none had come, and fails once the last good one is older than the deadline.
+      bool got_wrench = wrenches_.wait(std::chrono::milliseconds(2)) && wrenches_.take_latest(incoming_) > 0 &&
+                        (incoming_.flags() & (msg::WRENCH_STALE | msg::WRENCH_UNTARED)) == 0;
       const int64_t now = monotonic_ns();
       if (got_wrench) {
+        wrench_ = incoming_;
         wrench_rx_ns_ = now;
         wrench_rx_realtime_ns_ = realtime_ns();
       }
@@ -156,14 +160,18 @@ class ForceService {
   // somewhere upstream) should not end the task: hold still, and fail only once the wrench
   // is older than the deadline.
   void wait_for_wrench(int64_t now) {
-    if (!wrench_fresh(now)) return finish(msg::TASK_FAILED, "no wrench from cell-sensor within the deadline; robot stopped");
+    if (!wrench_fresh(now))
+      return finish(msg::TASK_FAILED, "no fresh wrench from cell-sensor within the deadline (" +
+                                          (incoming_.flags() ? "samples flagged " + flags_text(incoming_.flags())
+                                                             : std::string("no samples")) +
+                                          "); robot stopped");
     if (now - command_ns_ > kHoldAfterNs) send(control::Command::velocity(Eigen::Vector4d::Zero()));
   }
   static constexpr int64_t kHoldAfterNs = 3000000;  // 3 ms without a wrench: hold
 
   void control_cycle(int64_t now) {
-    if (wrench_.flags() != 0)
-      return finish(msg::TASK_FAILED, "sensor sample flagged " + flags_text(wrench_.flags()) + "; robot stopped");
+    if (wrench_.flags() & msg::WRENCH_SATURATED)
+      return finish(msg::TASK_FAILED, "sensor saturated; robot stopped");
     if (!state_fresh(now)) return finish(msg::TASK_FAILED, "no robot state from cell-motion within the deadline");
     constexpr uint32_t kRobotFaults = msg::FAULT_COMMAND_TIMEOUT | msg::FAULT_INVALID_COMMAND |
                                       msg::FAULT_WORKSPACE | msg::FAULT_JOINT_LIMIT | msg::FAULT_DRIVER_STALE;
@@ -287,7 +295,7 @@ class ForceService {
   msg::ReferenceTrajectory trajectory_msg_;
   control::StrategyInputs inputs_;
   control::ControlEstimate estimate_;
-  msg::Wrench wrench_;
+  msg::Wrench wrench_, incoming_;
   msg::RobotState state_;
   msg::TaskRequest request_;
   msg::MotionCommand command_;
