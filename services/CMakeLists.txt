@@ -18,8 +18,8 @@ target_link_libraries(cell-force PRIVATE cell::control cell::dds)
 cell_service(cell-sim cell-sim/main.cpp)
 target_link_libraries(cell-sim PRIVATE cell::sim cell::dds)
 
-cell_service(cellctl cellctl/main.cpp)
-target_link_libraries(cellctl PRIVATE cell::control cell::dds)
+cell_service(cellctl cellctl/main.cpp cellctl/introspect.cpp)
+target_link_libraries(cellctl PRIVATE cell::control cell::dds cell::introspection)
 
 cell_service(cell-calibrate cell-calibrate/main.cpp)
 target_link_libraries(cell-calibrate PRIVATE cell::calibration cell::calibration_procedure cell::evaluation)

@@ -584,7 +584,19 @@ bool is_introspection_command(const std::string& c) {
   return c == "topics" || c == "echo" || c == "rate" || c == "latency" || c == "record" || c == "play";
 }
 
-int run_introspection(const IntrospectionArgs& a) {
+int run_introspection(const IntrospectionArgs& args) {
+  IntrospectionArgs a = args;
+  const auto wire = std::find(a.rest.begin(), a.rest.end(), "--wire-types-only");
+  const bool wire_only = wire != a.rest.end();
+  if (wire_only) {
+    a.rest.erase(wire);
+    a.builtin_types = nullptr;
+  } else if (a.builtin_types) {
+    // Fast DDS 2.9 crashes a participant that discovers a writer whose TypeObject has a
+    // sequence or array of a struct it does not know (TaskRequest.parameters): know the
+    // cell's own types before joining. Types of others still come from the wire.
+    a.builtin_types();
+  }
   try {
     if (a.command == "topics") return cmd_topics(a);
     if (a.command == "echo") return cmd_echo(a);

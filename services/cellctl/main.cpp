@@ -19,6 +19,8 @@
 //   cellctl latency TOPIC [--duration S] [--wait S] reception - header.stamp_ns
 //   cellctl record FILE.sqlite [--topics a,b] [--duration S] [--wait S]
 //   cellctl play FILE.sqlite [--rate X] [--topics a,b] [--loop] [--wait S]
+//   any of them with --wire-types-only: do not preload the cell's own type objects, take
+//   every type from discovery and TypeLookup (see introspect.cpp for why they are preloaded)
 
 #include <unistd.h>
 

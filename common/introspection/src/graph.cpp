@@ -6,7 +6,6 @@
 #include <fastrtps/types/DynamicType.h>
 #include <fastrtps/types/TypeObjectFactory.h>
 
-#include <condition_variable>
 #include <sstream>
 #include <thread>
 
@@ -120,7 +119,6 @@ std::string Graph::participant_name(const rtps::GuidPrefix_t& prefix) const {
 
 void Graph::on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (getenv("CELLCTL_DEBUG")) fprintf(stderr, "pub %s %d\n", info.info.topicName().c_str(), int(info.status));
   const std::string guid = str(info.info.guid());
   if (info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
     endpoints_.erase(guid);
@@ -154,6 +152,26 @@ void Graph::on_subscriber_discovery(fdds::DomainParticipant*, rtps::ReaderDiscov
   e.type_name = info.info.typeName().to_string();
   e.participant = participant_name(info.info.guid().guidPrefix);
   endpoints_[guid] = std::move(e);
+}
+
+// TypeLookup replies (and type objects seen in discovery): keep every complete type object,
+// so that the types depending on it can be built.
+void Graph::on_type_discovery(fdds::DomainParticipant*, const rtps::SampleIdentity&, const eprosima::fastrtps::string_255&,
+                              const ftypes::TypeIdentifier* id, const ftypes::TypeObject* obj, ftypes::DynamicType_ptr) {
+  if (!id || !obj || obj->_d() != ftypes::EK_COMPLETE || !is_hashed(*id)) return;
+  auto* f = ftypes::TypeObjectFactory::get_instance();
+  if (f->get_type_object(id)) return;
+  std::string name;
+  const auto& c = obj->complete();
+  switch (c._d()) {
+    case ftypes::TK_STRUCTURE: name = c.struct_type().header().detail().type_name(); break;
+    case ftypes::TK_ENUM: name = c.enumerated_type().header().detail().type_name(); break;
+    case ftypes::TK_ALIAS: name = c.alias_type().header().detail().type_name(); break;
+    case ftypes::TK_UNION: name = c.union_type().header().detail().type_name(); break;
+    case ftypes::TK_BITMASK: name = c.bitmask_type().header().detail().type_name(); break;
+    default: return;
+  }
+  if (!name.empty()) f->add_type_object(name, id, obj);
 }
 
 std::vector<std::string> Graph::participants() const {
@@ -245,40 +263,25 @@ ResolvedType Graph::resolve(const TopicInfo& t, std::chrono::milliseconds timeou
   }
   if (t.type_obj) f->add_type_object(t.type_name, t.type_id.get(), t.type_obj.get());
   r.source = "discovery";
+  if (builtin_) r.source = "discovery + built-in types";
   // Fast DDS 2.9 builds a struct whose member types are unknown by silently dropping those
   // members (the samples would then be decoded at the wrong offsets): complete first.
   auto missing = missing_dependencies(t);
   if (!missing.empty() && t.type_info) {
-    struct Shared {
-      std::mutex m;
-      std::condition_variable cv;
-      bool done = false;
-    };
-    auto shared = std::make_shared<Shared>();
-    std::function<void(const std::string&, const ftypes::DynamicType_ptr)> callback =
-        [shared](const std::string&, const ftypes::DynamicType_ptr) {
-          std::lock_guard<std::mutex> lock(shared->m);
-          shared->done = true;
-          shared->cv.notify_all();
-        };
-    participant_->register_remote_type(*t.type_info, t.type_name, callback);
+    // ask the writer's TypeLookup server for the missing type objects; the replies land
+    // in the TypeObjectFactory (register_remote_type would also register a type under
+    // the topic's type name, which we register ourselves)
+    ftypes::TypeIdentifierSeq ask(missing.begin(), missing.end());
+    participant_->get_types(ask);
     const auto until = std::chrono::steady_clock::now() + timeout;
-    std::unique_lock<std::mutex> lock(shared->m);
-    while (!shared->done && std::chrono::steady_clock::now() < until) {
-      shared->cv.wait_for(lock, std::chrono::milliseconds(50));
-      lock.unlock();
-      const bool complete = missing_dependencies(t).empty();
-      lock.lock();
-      if (complete) break;
-    }
-    lock.unlock();
+    while (!missing_dependencies(t).empty() && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     missing = missing_dependencies(t);
     if (missing.empty()) r.source = "discovery + TypeLookup";
   }
   if (!missing.empty() && builtin_) {
     builtin_();
     missing = missing_dependencies(t);
-    if (missing.empty()) r.source = "discovery + built-in types (the publisher answered no TypeLookup request)";
   }
   if (!missing.empty()) {
     r.error = "the type " + t.type_name + " of " + t.name + " depends on " + std::to_string(missing.size()) +

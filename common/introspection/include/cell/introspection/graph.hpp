@@ -96,6 +96,9 @@ class Graph : private fdds::DomainParticipantListener {
   void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&&) override;
   void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&&) override;
   void on_subscriber_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&&) override;
+  void on_type_discovery(fdds::DomainParticipant*, const eprosima::fastrtps::rtps::SampleIdentity&,
+                         const eprosima::fastrtps::string_255&, const ftypes::TypeIdentifier*,
+                         const ftypes::TypeObject*, ftypes::DynamicType_ptr) override;
   std::string participant_name(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) const;
   std::vector<ftypes::TypeIdentifier> missing_dependencies(const TopicInfo& t) const;
 

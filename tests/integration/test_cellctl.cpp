@@ -1,0 +1,353 @@
+// cellctl's introspection commands against the real services and test publishers, each
+// test on its own private DDS domain: topics, echo (also of a type cellctl was never
+// compiled with), rate, record/play byte for byte, a SIGKILLed recorder, usage errors.
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "cellctl_probe.h"
+#include "cellctl_probePubSubTypes.h"
+#include "cellctl_probeTypeObject.h"
+#include "support/cell_processes.hpp"
+
+using namespace cell;
+using namespace std::chrono_literals;
+
+namespace {
+
+const std::string kCellctl = std::string(CELL_SERVICES_DIR) + "/cellctl";
+
+std::string test_name() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return std::string(info->test_suite_name()) + "." + info->name();
+}
+
+std::string log_dir() { return std::string(CELL_TEST_LOG_DIR) + "/" + test_name(); }
+
+struct CtlResult {
+  int code = -1;
+  std::string out;  // stdout and stderr
+};
+
+/// Runs cellctl on `domain` with `args` (shell words), waits for it.
+CtlResult cellctl(int domain, const std::string& args) {
+  const std::string cmd = "timeout -s KILL 60 " + kCellctl + " --domain " + std::to_string(domain) + " " + args + " 2>&1";
+  CtlResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+/// cellctl in the background; returns its pid.
+pid_t spawn_cellctl(int domain, const std::vector<std::string>& args, const std::string& log) {
+  std::vector<std::string> argv_s = {kCellctl, "--domain", std::to_string(domain)};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, kCellctl.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+int wait_exit(pid_t pid, std::chrono::seconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > until) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// The blobs of a recording's samples of `topic`, in order.
+std::vector<std::vector<uint8_t>> blobs(const std::string& path, const std::string& topic) {
+  std::vector<std::vector<uint8_t>> out;
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) return out;
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(db,
+                     "SELECT s.data FROM samples s JOIN topics t ON t.id = s.topic_id WHERE t.name = ? ORDER BY s.id",
+                     -1, &s, nullptr);
+  sqlite3_bind_text(s, 1, topic.c_str(), -1, SQLITE_TRANSIENT);
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    const auto* p = static_cast<const uint8_t*>(sqlite3_column_blob(s, 0));
+    out.emplace_back(p, p + sqlite3_column_bytes(s, 0));
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return out;
+}
+
+std::string sql(const std::string& path, const std::string& query) {
+  sqlite3* db = nullptr;
+  std::string out;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) return "open failed";
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_prepare_v2(db, query.c_str(), -1, &s, nullptr) != SQLITE_OK) out = sqlite3_errmsg(db);
+  else if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0))
+    out = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return out;
+}
+
+/// The serialized bytes of a sample, as its generated type support writes them.
+template <class PST>
+std::vector<uint8_t> serialized(typename PST::type& sample) {
+  PST type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
+  EXPECT_TRUE(type.serialize(&sample, &payload));
+  return std::vector<uint8_t>(payload.data, payload.data + payload.length);
+}
+
+class CellctlTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::filesystem::remove_all(log_dir());
+    std::filesystem::create_directories(log_dir());
+  }
+  void start_cell() {
+    // three services: with cellctl that is four participants, the initial peers range of
+    // the loopback-only profile
+    procs_ = std::make_unique<test::CellProcesses>(CELL_SERVICES_DIR, CELL_CONFIG_FILE, log_dir());
+    procs_->start_all({"cell-sim", "cell-sensor", "cell-motion"});
+    domain_ = procs_->domain();
+    // ready when a wrench is on the wire
+    const auto until = std::chrono::steady_clock::now() + 30s;
+    while (std::chrono::steady_clock::now() < until) {
+      const CtlResult r = cellctl(domain_, "rate cell/sensor/wrench --duration 0.2 --wait 2");
+      if (r.code == 0) return;
+    }
+    FAIL() << "no wrench on domain " << domain_ << "; logs in " << log_dir();
+  }
+  void TearDown() override {
+    if (procs_) procs_->stop_all();
+  }
+  std::unique_ptr<test::CellProcesses> procs_;
+  int domain_ = test::private_domain();
+};
+
+TEST_F(CellctlTest, TopicsListsTheCellsTopicsWithTheirTypes) {
+  start_cell();
+  const CtlResult r = cellctl(domain_, "topics --wait 3");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const auto& [topic, type] : std::vector<std::pair<std::string, std::string>>{
+           {"cell/sensor/wrench", "cell::msg::Wrench"},
+           {"cell/robot/state", "cell::msg::RobotState"},
+           {"cell/sim/ft_raw", "cell::msg::RawWrench"},
+           {"cell/sim/joint_state", "cell::msg::JointState"}}) {
+    // topic, type, one writer, at least zero readers, a type object from the wire
+    std::regex line(topic + "\\s+" + type + "\\s+1\\s+\\d+\\s+yes");
+    EXPECT_TRUE(std::regex_search(r.out, line)) << topic << " " << type << " not listed:\n" << r.out;
+  }
+  EXPECT_NE(r.out.find("cell-sensor"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cell-sim"), std::string::npos) << r.out;
+}
+
+TEST_F(CellctlTest, EchoPrintsAWrenchWithFieldNames) {
+  start_cell();
+  const CtlResult r = cellctl(domain_, "echo cell/sensor/wrench --count 1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("header:\\n  seq: [1-9][0-9]*\\n  stamp_ns: [1-9][0-9]+\\n"))) << r.out;
+  const std::string num = "-?[0-9.]+(e[-+][0-9]+)?";
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("force: \\[" + num + ", " + num + ", " + num + "\\]"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("torque: \\[" + num + ", " + num + ", " + num + "\\]"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("flags: [0-9]+\\n"))) << r.out;
+  // exactly one sample
+  EXPECT_EQ(r.out.find("#2"), std::string::npos) << r.out;
+}
+
+TEST_F(CellctlTest, RateOfTheWrenchIsCloseTo1kHz) {
+  start_cell();
+  const CtlResult r = cellctl(domain_, "rate cell/sensor/wrench --duration 2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("rate: ([0-9.]+) Hz"))) << r.out;
+  const double hz = std::stod(m[1]);
+  EXPECT_GT(hz, 800.0) << r.out;
+  EXPECT_LT(hz, 1100.0) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("p50 [0-9.]+ p99 [0-9.]+ max [0-9.]+"))) << r.out;
+}
+
+// A type that exists only in this test: cellctl can only have it from the wire (type object
+// + TypeLookup of the dependencies Stamp and Color). No sequence or array of structs: a
+// Fast DDS 2.9 participant that does not know the element type crashes in discovery
+// (PDP::check_and_notify_type_discovery -> build_dynamic_type).
+TEST_F(CellctlTest, EchoDecodesATypeCellctlWasNeverBuiltWith) {
+  namespace fdds = eprosima::fastdds::dds;
+  registercellctl_probeTypes();
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  ASSERT_EQ(factory->load_XML_profiles_file(cell::dds::default_profiles_path()), cell::dds::kOk);
+  fdds::DomainParticipantQos pq;
+  ASSERT_EQ(factory->get_participant_qos_from_profile("cell_participant", pq), cell::dds::kOk);
+  pq.name("probe-publisher");
+  pq.wire_protocol().builtin.typelookup_config.use_server = true;
+  fdds::DomainParticipant* p = factory->create_participant(static_cast<fdds::DomainId_t>(domain_), pq);
+  ASSERT_NE(p, nullptr);
+  fdds::TypeSupport type(new probe::ProbePubSubType());
+  ASSERT_EQ(type.register_type(p), cell::dds::kOk);
+  auto* topic = p->create_topic("test/probe", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  auto* pub = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::DataWriterQos wq;
+  wq.data_sharing().off();
+  auto* w = pub->create_datawriter(topic, wq);
+  ASSERT_NE(w, nullptr);
+
+  probe::Probe s;
+  s.header().seq(42);
+  s.header().stamp_ns(1234567890123LL);
+  s.color(probe::GREEN);
+  s.gains({1.5, -2.25, 3.0});
+  s.name("plug");
+  s.counts({3, 1, 4, 1, 5});
+  s.ok(true);
+
+  const pid_t echo = spawn_cellctl(domain_, {"echo", "test/probe", "--count", "1", "--wire-types-only"}, log_dir() + "/echo.log");
+  ASSERT_GT(echo, 0);
+  int code = -1;
+  const auto until = std::chrono::steady_clock::now() + 30s;
+  while (std::chrono::steady_clock::now() < until) {
+    w->write(&s);
+    int status = 0;
+    if (waitpid(echo, &status, WNOHANG) == echo) {
+      code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      break;
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  if (code == -1) wait_exit(echo, 1s);
+  p->delete_contained_entities();
+  factory->delete_participant(p);
+
+  std::ifstream in(log_dir() + "/echo.log");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string out = text.str();
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("TypeLookup"), std::string::npos) << "dependencies not from the wire:\n" << out;
+  EXPECT_NE(out.find("header:\n  seq: 42\n  stamp_ns: 1234567890123\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("color: GREEN\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("gains: [1.5, -2.25, 3]\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("name: \"plug\"\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("counts: [3, 1, 4, 1, 5]\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("ok: true\n"), std::string::npos) << out;
+}
+
+// Known samples -> record -> file holds exactly their bytes; play -> second recorder holds
+// the same bytes again.
+TEST_F(CellctlTest, RecordingPlayedBackIsByteIdentical) {
+  const std::string first = log_dir() + "/first.sqlite", second = log_dir() + "/second.sqlite";
+  constexpr int kSamples = 200;
+  std::vector<std::vector<uint8_t>> sent;
+  {
+    cell::dds::Participant participant(domain_, "test-publisher");
+    cell::dds::Writer<msg::WrenchPubSubType> writer(participant, topics::kWrench, qos::kStatusWriter);
+    const pid_t rec = spawn_cellctl(domain_, {"record", first, "--topics", topics::kWrench, "--wait", "20"},
+                                    log_dir() + "/record1.log");
+    ASSERT_GT(rec, 0);
+    // the recorder mirrors the writer's reliable QoS: wait for it, then everything arrives
+    const auto until = std::chrono::steady_clock::now() + 20s;
+    while (writer.matched() == 0 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
+    ASSERT_GT(writer.matched(), 0) << "recorder did not match";
+    std::this_thread::sleep_for(300ms);
+    for (int i = 1; i <= kSamples; ++i) {
+      msg::Wrench w;
+      w.header().seq(static_cast<uint64_t>(i));
+      w.header().stamp_ns(realtime_ns());
+      w.force({0.5 * i, -1.0 / i, 100.0 + i});
+      w.torque({1e-3 * i, 2e-3, -3e-3});
+      w.flags(static_cast<uint32_t>(i % 8));
+      sent.push_back(serialized<msg::WrenchPubSubType>(w));
+      ASSERT_TRUE(writer.write(w));
+      std::this_thread::sleep_for(2ms);
+    }
+    ASSERT_TRUE(writer.wait_acknowledged(5000ms));
+    kill(rec, SIGTERM);
+    ASSERT_EQ(wait_exit(rec, 10s), 0);
+  }
+  const auto recorded = blobs(first, topics::kWrench);
+  ASSERT_EQ(recorded.size(), sent.size());
+  for (size_t i = 0; i < sent.size(); ++i) ASSERT_EQ(recorded[i], sent[i]) << "sample " << i;
+  EXPECT_EQ(sql(first, "SELECT type_name FROM topics"), "cell::msg::Wrench");
+  EXPECT_GT(std::stoi(sql(first, "SELECT length(type_object) FROM topics")), 0);
+
+  // play into a second recorder
+  const pid_t rec2 = spawn_cellctl(domain_, {"record", second, "--topics", topics::kWrench, "--wait", "30"},
+                                   log_dir() + "/record2.log");
+  ASSERT_GT(rec2, 0);
+  const CtlResult play = cellctl(domain_, "play " + first + " --wait 20 --rate 2");
+  EXPECT_EQ(play.code, 0) << play.out;
+  std::this_thread::sleep_for(500ms);
+  kill(rec2, SIGTERM);
+  ASSERT_EQ(wait_exit(rec2, 10s), 0);
+  const auto replayed = blobs(second, topics::kWrench);
+  ASSERT_EQ(replayed.size(), sent.size()) << play.out;
+  for (size_t i = 0; i < sent.size(); ++i) ASSERT_EQ(replayed[i], sent[i]) << "sample " << i;
+}
+
+TEST_F(CellctlTest, KilledRecorderLeavesAReadableDatabase) {
+  start_cell();
+  const std::string file = log_dir() + "/killed.sqlite";
+  const pid_t rec = spawn_cellctl(domain_, {"record", file, "--topics", "cell/sensor/wrench,cell/sim/ft_raw"},
+                                  log_dir() + "/record.log");
+  ASSERT_GT(rec, 0);
+  std::this_thread::sleep_for(3s);
+  kill(rec, SIGKILL);
+  int status = 0;
+  waitpid(rec, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  // the sqlite3 shell, as a user would (it also replays the WAL)
+  FILE* p = popen(("sqlite3 " + file + " 'PRAGMA integrity_check; SELECT count(*) FROM samples;' 2>&1").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[256] = {0};
+  std::string out;
+  while (fgets(buf, sizeof buf, p)) out += buf;
+  pclose(p);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex("^ok\\n([0-9]+)\\n"))) << out;
+  // about 2 kHz for up to 3 s minus start-up: at least a few hundred committed
+  EXPECT_GT(std::stoi(m[1]), 200) << out;
+}
+
+TEST_F(CellctlTest, BadUsageExitsWith2) {
+  const std::string missing = log_dir() + "/missing.sqlite";
+  for (const std::string& args :
+       {std::string("echo"), std::string("echo some/topic --count x"), std::string("echo no/such/topic --wait 0.5"),
+        std::string("rate cell/sensor/wrench --bogus 1"), std::string("rate no/such/topic --wait 0.5"),
+        std::string("latency no/such/topic --wait 0.5"), std::string("topics --wait -1"),
+        std::string("record"), std::string("record x.sqlite --topics no/such/topic --wait 0.5"),
+        "play " + missing, std::string("play"), "play " + missing + " --rate 0", std::string("bogus-command")}) {
+    const CtlResult r = cellctl(domain_, args);
+    EXPECT_EQ(r.code, 2) << "cellctl " << args << ":\n" << r.out;
+    EXPECT_NE(r.out.find("cellctl: "), std::string::npos) << "cellctl " << args << ":\n" << r.out;
+  }
+  // an existing file is never overwritten
+  const std::string existing = log_dir() + "/existing.sqlite";
+  std::ofstream(existing) << "x";
+  EXPECT_EQ(cellctl(domain_, "record " + existing).code, 2);
+  // a file that is not a recording
+  EXPECT_EQ(cellctl(domain_, "play " + existing).code, 2);
+}
+
+}  // namespace
