@@ -18,7 +18,8 @@ def private_domain():
 
 
 class Cell:
-    def __init__(self, build, config, log_dir, domain=None, services=SERVICES):
+    def __init__(self, build, config, log_dir, domain=None, services=SERVICES, state_dir=None):
+        self.state_dir = state_dir
         self.build = build
         self.config = config
         self.log_dir = log_dir
@@ -31,6 +32,8 @@ class Cell:
         e = dict(os.environ)
         e["CELL_DOMAIN"] = str(self.domain)
         e["CELL_CONFIG"] = self.config
+        if self.state_dir:
+            e["STATE_DIRECTORY"] = self.state_dir  # where cell-learn keeps its recordings
         return e
 
     def exe(self, name):

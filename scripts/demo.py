@@ -48,6 +48,86 @@ def run_one(args, phase, strategy, offset_mm, out_dir):
         return result
 
 
+def learn_and_follow(args, out_dir):
+    """Phase 2, end of section 2.4: a reference learnt from one c-surface run (cell-learn),
+    then followed in open loop by a fresh cell (Figures 8 and 9)."""
+    config = os.path.join(CONFIG_DIR, "cell-sim-phase2.yaml")
+    state = os.path.join(out_dir, "state")
+    services = cellproc.SERVICES + ("cell-learn",)
+    with cellproc.Cell(args.build, config, os.path.join(out_dir, "logs", "phase2_learn"), services=services,
+                       state_dir=state) as cell:
+        cell.start()
+        first = cell.task("c-surface", csv=os.path.join(out_dir, "phase2_learnt_from.csv"), timeout=120)
+        if first["state"] != "succeeded":
+            return dict(first, learn="the run to learn from failed")
+        learnt = cell.cellctl("learn", str(first["task_id"]))
+        if learnt.returncode != 0:
+            return dict(first, state="failed", reason="cell-learn: " + learnt.stdout + learnt.stderr)
+    # a fresh cell (the scene back at its start); cell-learn publishes the saved reference
+    with cellproc.Cell(args.build, config, os.path.join(out_dir, "logs", "phase2_follow"), services=services,
+                       state_dir=state) as cell:
+        cell.start()
+        follow = cell.task("follow", csv=os.path.join(out_dir, "phase2_follow.csv"), timeout=120, mode=0,
+                           stop_force=3.0)
+    follow["learn"] = learnt.stdout.strip()
+    return follow
+
+
+def lateral_stats(path, threshold=1.0):
+    """Mean and std of Fx, Fy before the final contact (the last rise of |Fxy| above
+    `threshold` that lasts to the end)."""
+    d = read_csv(path)
+    n = len(d["t"])
+    end = n
+    while end > 0 and (d["fx"][end - 1] ** 2 + d["fy"][end - 1] ** 2) ** 0.5 > threshold:
+        end -= 1
+    if end < 2:
+        return None
+
+    def stats(v):
+        m = sum(v) / len(v)
+        return m, (sum((x - m) ** 2 for x in v) / len(v)) ** 0.5
+    return d["t"][end - 1], stats(d["fx"][:end]), stats(d["fy"][:end])
+
+
+def plot_learning(out_dir, path):
+    import math
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    ref = read_reference(os.path.join(out_dir, "state", "runs", "trajectory-latest.csv"))
+    first = read_csv(os.path.join(out_dir, "phase2_learnt_from.csv"))
+    follow = read_csv(os.path.join(out_dir, "phase2_follow.csv"))
+    fig, ax = plt.subplots(2, 3, figsize=(13, 6))
+    for i, (key, unit, scale) in enumerate((("x", "mm", 1e3), ("y", "mm", 1e3), ("theta", "deg", 180 / math.pi))):
+        ax[0][i].plot(first["t"], [v * scale for v in first[key]], label="c-surface run", alpha=0.6)
+        if ref:
+            ax[0][i].plot(ref["t"], [v * scale for v in ref[key]], "o", ms=3, label="control points")
+        ax[0][i].plot(follow["t"], [v * scale for v in follow[key]], label="reference followed")
+        ax[0][i].set_title("%s [%s] (Figure 8)" % (key, unit), fontsize=9)
+        ax[0][i].legend(fontsize=7)
+    for i, (key, unit) in enumerate((("fx", "N"), ("fy", "N"), ("mz", "N*m"))):
+        ax[1][i].plot(follow["t"], follow[key], label="open loop on the reference")
+        ax[1][i].plot(first["t"], first[key], label="c-surface run", alpha=0.5)
+        ax[1][i].set_title("%s [%s] (Figure 9)" % (key.upper(), unit), fontsize=9)
+        ax[1][i].set_xlabel("time [s]")
+        ax[1][i].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    return path
+
+
+def read_reference(path):
+    rows = []
+    with open(path) as f:
+        for line in f:
+            if line.startswith("#") or not line[0].isdigit() and not line[0] == "-":
+                continue
+            rows.append([float(x) for x in line.split(",")])
+    return {"t": [r[0] for r in rows], "x": [r[1] for r in rows], "y": [r[2] for r in rows],
+            "theta": [r[4] for r in rows]} if rows else None
+
+
 def read_csv(path):
     with open(path) as f:
         rows = list(csv.DictReader(f))
@@ -133,6 +213,22 @@ def main():
             f.write("%d,%s,%.1f,%s,%s,%.3f,%.2f,%.2f,%.2f,\"%s\"\n" % (
                 r["phase"], r["strategy"], r["offset"], r["state"], exp, r.get("elapsed", float("nan")), *pf,
                 r["reason"].replace('"', "'")))
+    if 2 in phases and not args.only:
+        lf = learn_and_follow(args, args.out)
+        print("\nphase 2, reference learnt from a c-surface run (%s), followed open loop: %s: %s" % (
+            lf.get("learn", ""), lf["state"], lf["reason"]))
+        if lf["state"] != "succeeded":
+            unexpected.append(lf)
+        else:
+            st = lateral_stats(os.path.join(args.out, "phase2_follow.csv"))
+            first = lateral_stats(os.path.join(args.out, "phase2_learnt_from.csv"))
+            if st:
+                print("  before the final contact (t < %.1f s): mean Fx %.2f N, Fy %.2f N; std %.2f N, %.2f N "
+                      "(paper: 0.08, 0.31; 0.29, 0.37)" % (st[0], st[1][0], st[2][0], st[1][1], st[2][1]))
+            if first:
+                print("  the c-surface run it was learnt from, same rule: mean Fx %.2f N, Fy %.2f N; std %.2f N, "
+                      "%.2f N" % (first[1][0], first[2][0], first[1][1], first[2][1]))
+            print("  plot: %s" % plot_learning(args.out, os.path.join(args.out, "phase2_learning.png")))
     pngs = []
     for phase in phases:
         png = plot([r for r in results if r["phase"] == phase], os.path.join(args.out, "phase%d.png" % phase), phase)

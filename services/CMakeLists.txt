@@ -22,7 +22,7 @@ cell_service(cellctl cellctl/main.cpp cellctl/introspect.cpp)
 target_link_libraries(cellctl PRIVATE cell::control cell::dds cell::introspection)
 
 cell_service(cell-calibrate cell-calibrate/main.cpp)
-target_link_libraries(cell-calibrate PRIVATE cell::calibration cell::calibration_procedure cell::evaluation)
+target_link_libraries(cell-calibrate PRIVATE cell::calibration cell::calibration_procedure cell::evaluation cell::dds)
 
 cell_service(cell-learn cell-learn/main.cpp)
 target_link_libraries(cell-learn PRIVATE cell::learning cell::dds)

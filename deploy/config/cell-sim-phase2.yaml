@@ -42,7 +42,9 @@ robot:                               # 800 mm-reach SCARA (datasheet-class value
 motion:
   driver: sim
   rate_hz: 1000
-  command_timeout: 0.02              # [s] no command for this long: the robot stops
+  command_timeout: 0.05              # [s] no command for this long: the robot stops (50 ms: a
+                                     # process on a shared 2-core VM can be descheduled for 20+ ms;
+                                     # on a real-time kernel use 10 to 20 ms)
   state_timeout: 0.1                 # [s] no joint state for this long: fault (the simulator, a
                                      # process on a shared VM, can be late by tens of ms; a real arm: less)
   max_linear_speed: 0.25             # [m/s]
@@ -143,3 +145,11 @@ force:
       stall_time: 8.0
       progress_step: 0.0005
       max_force: 60.0
+
+learn:
+  directory: runs                    # relative: under $STATE_DIRECTORY (systemd) or the working directory
+  force_max: 2.0                     # [N] the quietest moments of a run in contact almost throughout (F_d 5 N)
+  torque_max: 0.3                    # [N*m] about the sensor origin, ~0.15 m from the grasp
+  min_dt: 0.25                       # [s] minimum time between two control points
+  compliance: 0.0005                 # [m/N] the wrist's 1/(2000 N/m): points moved to where the part was
+  sync_period: 0.05                  # [s] fsync period of the recordings: at most this much is at risk

@@ -42,7 +42,7 @@ robot:                               # 800 mm-reach SCARA (datasheet-class value
 motion:
   driver: sim
   rate_hz: 1000
-  command_timeout: 0.02              # [s] no command for this long: the robot stops
+  command_timeout: 0.05              # [s] no command for this long: the robot stops (see cell-sim.yaml)
   state_timeout: 0.1                 # [s] no joint state for this long: fault (the simulator, a
                                      # process on a shared VM, can be late by tens of ms; a real arm: less)
   max_linear_speed: 0.25             # [m/s]
@@ -65,26 +65,18 @@ force:
     torque: 20                       # [N*m]
     task_timeout: 60                 # [s]
   strategies:                        # defaults; a task request may override each
-    guarded:
-      speed: 0.01
-      force: 100
-    active-compliance:
-      force_z: 100
-      gain_xy: 0.002
-      gain_z: 0.0001
-      max_speed: 0.01
     # Phase 3: Phase 1's force-feedback algorithm (active compliance, fixed frame, x y z force
-    # controlled) with a desired Fz above the O-ring's ~13 N (the paper: "more than 10 N").
+    # controlled) with a desired Fz well above the O-ring's ~16 N (the paper: "more than 10 N").
     active-compliance:
-      force_z: 25                    # [N] above the O-ring's push-through force
+      force_z: 40                    # [N] well above the O-ring's ~16 N push-through force
       gain_xy: 0.002                 # [m/s/N] as phase 1
       gain_z: 0.0001                 # [m/s/N] as phase 1: 2.5 mm/s in free space
       max_speed: 0.01
       seat_z: 0.04                   # [m] TCP on the seat's floor
       seat_tolerance: 0.0015
-      force_tolerance: 8.0           # [N] regulated = Fz in 17 .. 33 N
+      force_tolerance: 8.0           # [N] regulated = Fz in 32 .. 48 N
       settle_time: 0.2
       stall_time: 2.0                # [s] regulated above the seat this long: jammed
     guarded:
       speed: 0.005
-      force: 25
+      force: 40

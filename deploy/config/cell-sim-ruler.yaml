@@ -94,4 +94,5 @@ calibration:                         # read by cell-calibrate --simulate (paper 
   max_travel: 0.04                   # [m] no contact within this travel: the ruler is not where told
   hold_time: 0.3                     # [s] the force and position are averaged over this, robot stopped
   backoff: 0.01                      # [m] back along the approach axis after each contact
+  slide: 0.005                       # [m] at each contact slide along the ruler and back: friction cancels (0: off)
   passes: 2                          # 1: approach along the told normal; 2: again along the fitted one

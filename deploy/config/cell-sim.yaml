@@ -36,7 +36,9 @@ robot:                               # 800 mm-reach SCARA (datasheet-class value
 motion:
   driver: sim
   rate_hz: 1000
-  command_timeout: 0.02              # [s] no command for this long: the robot stops
+  command_timeout: 0.05              # [s] no command for this long: the robot stops (50 ms: a
+                                     # process on a shared 2-core VM can be descheduled for 20+ ms;
+                                     # on a real-time kernel use 10 to 20 ms)
   state_timeout: 0.1                 # [s] no joint state for this long: fault (the simulator, a
                                      # process on a shared VM, can be late by tens of ms; a real arm: less)
   max_linear_speed: 0.25             # [m/s]
@@ -78,4 +80,5 @@ learn:
   force_max: 1.0                     # [N] samples with |F| <= force_max are control points...
   torque_max: 0.05                   # [N*m] ... and |Mz| <= torque_max
   min_dt: 0.5                        # [s] minimum time between two control points
+  compliance: 0.0005                 # [m/N] the wrist's 1/(2000 N/m): points moved to where the part was
   sync_period: 0.05                  # [s] fsync period of the recordings: at most this much is at risk

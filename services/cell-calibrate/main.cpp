@@ -1,26 +1,68 @@
-// cell-calibrate: the sensor-frame calibration of section 2.2 on recorded contacts.
+// cell-calibrate: the sensor-frame calibration of section 2.2, on recorded contacts or by
+// running the procedure (the robot hits the ruler) on the simulated cell.
 //
 //   cell-calibrate --contacts FILE.csv [--json] [--tool-side X,Y] [--write-config CONFIG.yaml]
+//   cell-calibrate --simulate CONFIG.yaml [--points N] [--seed S] [--json]
+//                  [--contacts-out FILE.csv] [--write-config TARGET.yaml]
+//   cell-calibrate --cell CONFIG.yaml [--domain N] [--profiles FILE] [--points N] [--json]
+//                  [--contacts-out FILE.csv] [--write-config TARGET.yaml]
 //
-// FILE.csv has a header line `x,y,fx,fy`: the tool centre at each contact with the ruler
-// [m, robot frame] and the force measured there [N, sensor frame]. Prints α, J, the angle
-// between the ruler's normal and each corrected force, their mean and (population) standard
-// deviation; with --json as exactly one JSON object on stdout. --tool-side names a point on
-// the tool's side of the ruler [m, robot frame; default 0,0, the robot's base], which fixes
-// the sign of the normal. --write-config sets sensor.sensor_yaw_deg in that file to α, only
-// after the whole fit succeeded.
+// --contacts: FILE.csv has a header line `x,y,fx,fy`: the tool centre at each contact with
+// the ruler [m, robot frame] and the force measured there [N, sensor frame]. Prints α, J,
+// the angle between the ruler's normal and each corrected force, their mean and
+// (population) standard deviation; with --json as exactly one JSON object on stdout.
+// --tool-side names a point on the tool's side of the ruler [m, robot frame; default 0,0,
+// the robot's base], which fixes the sign of the normal.
 //
-// Exit code: 0 done; 2 usage error or bad input (CSV row, contacts that cannot be fitted),
-// nothing written; 1 the configuration could not be written.
+// --simulate: runs the procedure (calibration_procedure.hpp: approach, guarded move until
+// the contact force, hold, back-off, at N points, two passes) in one process on the
+// in-process cell (cell::evaluation: the services' components against the simulator)
+// configured by CONFIG.yaml, its `calibration` section giving the ruler's rough line and
+// the procedure's parameters. --points overrides calibration.points (>= 3), --seed the
+// simulator's noise seed (default sim.seed). Prints the same report; --contacts-out writes
+// the last pass's contacts as a CSV that --contacts reads back.
+//
+// --cell: the same procedure over DDS against the running services (cell-sim or the real
+// devices, cell-sensor, cell-motion, cell-force) on domain N (--domain, else $CELL_DOMAIN):
+// moves and guarded moves are tasks sent on cell/task/request and followed on
+// cell/task/status, forces and positions are averaged from cell/sensor/wrench and
+// cell/robot/state. CONFIG.yaml must be the file cell-sensor runs with: its
+// sensor.sensor_yaw_deg is the rotation undone from the published forces, its
+// `calibration` section the procedure's parameters. Paced by the wall clock (the default
+// procedure takes about 140 s); Ctrl-C aborts the running task and stops.
+//
+// --write-config sets sensor.sensor_yaw_deg in that file to α, only after the whole fit
+// (and the whole procedure) succeeded.
+//
+// Exit code: 0 done; 2 usage error or bad input (CSV row, configuration field, contacts
+// that cannot be fitted, a procedure that failed: no contact, a move that failed), nothing
+// written; 1 the configuration could not be written, the simulation failed, or (--cell)
+// no cell answered on the domain.
 
 #include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
+#include <thread>
+#include <utility>
+#include <vector>
 
+#include "cell/calibration/calibration_procedure.hpp"
 #include "cell/calibration/sensor_frame.hpp"
 #include "cell/core/config.hpp"
+#include "cell/core/periodic.hpp"
+#include "cell/core/process.hpp"
+#include "cell/dds/participant.hpp"
+#include "cell/dds/topics.hpp"
+#include "cell/evaluation/in_process_cell.hpp"
+#include "cell/sensing/wrench_pipeline.hpp"
+#include "cell/sim/cell_sim.hpp"
+#include "cellPubSubTypes.h"
 
 using namespace cell;
 using namespace cell::calibration;
@@ -28,8 +70,11 @@ using namespace cell::calibration;
 namespace {
 
 const char* kUsage =
-    "usage: cell-calibrate --contacts FILE.csv [--json] [--tool-side X,Y] "
-    "[--write-config CONFIG.yaml]";
+    "usage: cell-calibrate --contacts FILE.csv [--json] [--tool-side X,Y] [--write-config CONFIG.yaml]\n"
+    "       cell-calibrate --simulate CONFIG.yaml [--points N] [--seed S] [--json]\n"
+    "                      [--contacts-out FILE.csv] [--write-config TARGET.yaml]\n"
+    "       cell-calibrate --cell CONFIG.yaml [--domain N] [--profiles FILE] [--points N] [--json]\n"
+    "                      [--contacts-out FILE.csv] [--write-config TARGET.yaml]";
 
 [[noreturn]] void usage_error(const std::string& what) {
   std::cerr << "cell-calibrate: " << what << "\n" << kUsage << std::endl;
@@ -44,10 +89,26 @@ bool parse_number(const std::string& text, double& out) {
          std::isfinite(out);
 }
 
+bool parse_integer(const std::string& text, long long lo, long long hi, long long& out) {
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtoll(text.c_str(), &end, 10);
+  return !text.empty() && end == text.c_str() + text.size() && errno == 0 && out >= lo && out <= hi;
+}
+
 struct Options {
   std::string contacts;
+  std::string simulate;
+  std::string cell;      // --cell CONFIG.yaml: over DDS
+  int domain = -1;
+  std::string profiles;
+  std::string contacts_out;
   std::string config;
   bool json = false;
+  bool tool_side_given = false;
+  int points = 0;       // 0: the configuration's
+  bool seed_given = false;
+  uint64_t seed = 0;
   FitOptions fit;
 };
 
@@ -62,6 +123,30 @@ Options parse(int argc, char** argv) {
       o.json = true;
     } else if (a == "--contacts" && i + 1 < argc) {
       o.contacts = argv[++i];
+    } else if (a == "--simulate" && i + 1 < argc) {
+      o.simulate = argv[++i];
+    } else if (a == "--cell" && i + 1 < argc) {
+      o.cell = argv[++i];
+    } else if (a == "--domain" && i + 1 < argc) {
+      long long n = 0;
+      const std::string v = argv[++i];
+      if (!parse_integer(v, 0, 232, n)) usage_error("--domain: '" + v + "' is not a DDS domain id in [0, 232]");
+      o.domain = static_cast<int>(n);
+    } else if (a == "--profiles" && i + 1 < argc) {
+      o.profiles = argv[++i];
+    } else if (a == "--contacts-out" && i + 1 < argc) {
+      o.contacts_out = argv[++i];
+    } else if (a == "--points" && i + 1 < argc) {
+      long long n = 0;
+      const std::string v = argv[++i];
+      if (!parse_integer(v, 3, 1000, n)) usage_error("--points: '" + v + "' is not an integer in [3, 1000]");
+      o.points = static_cast<int>(n);
+    } else if (a == "--seed" && i + 1 < argc) {
+      long long n = 0;
+      const std::string v = argv[++i];
+      if (!parse_integer(v, 0, (1LL << 62), n)) usage_error("--seed: '" + v + "' is not a non-negative integer");
+      o.seed = static_cast<uint64_t>(n);
+      o.seed_given = true;
     } else if (a == "--write-config" && i + 1 < argc) {
       o.config = argv[++i];
     } else if (a == "--tool-side" && i + 1 < argc) {
@@ -72,24 +157,266 @@ Options parse(int argc, char** argv) {
           !parse_number(v.substr(comma + 1), y))
         usage_error("--tool-side: '" + v + "' is not X,Y (two finite numbers, m)");
       o.fit.tool_side = Eigen::Vector2d(x, y);
+      o.tool_side_given = true;
     } else {
       usage_error("unexpected argument '" + a + "'");
     }
   }
-  if (o.contacts.empty()) usage_error("--contacts FILE.csv is required");
+  const int modes = int(!o.contacts.empty()) + int(!o.simulate.empty()) + int(!o.cell.empty());
+  if (modes != 1)
+    usage_error("exactly one of --contacts FILE.csv, --simulate CONFIG.yaml and --cell CONFIG.yaml is required");
+  if (!o.contacts.empty() && (o.points || o.seed_given || !o.contacts_out.empty()))
+    usage_error("--points, --seed and --contacts-out go with --simulate or --cell");
+  if (o.contacts.empty() && o.tool_side_given)
+    usage_error("--tool-side goes with --contacts (with --simulate or --cell: calibration.tool_side)");
+  if (o.cell.empty() && (o.domain >= 0 || !o.profiles.empty()))
+    usage_error("--domain and --profiles go with --cell");
+  if (!o.cell.empty() && o.seed_given) usage_error("--seed goes with --simulate");
+  if (!o.cell.empty() && o.domain < 0) {
+    const char* env = std::getenv("CELL_DOMAIN");
+    long long n = 0;
+    if (!env || !parse_integer(env, 0, 232, n)) usage_error("--cell needs --domain N (or $CELL_DOMAIN)");
+    o.domain = static_cast<int>(n);
+  }
   return o;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const Options o = parse(argc, argv);
-  SensorFrameReport report;
+// ProbingCell over DDS: the running services' tasks, wrench and robot state. The DDS
+// entities live here, at the edge; the procedure does not know it runs over the wire.
+class DdsProbingCell : public ProbingCell {
+ public:
+  DdsProbingCell(int domain, const std::string& profiles, double configured_yaw)
+      : participant_(domain, "cell-calibrate", profiles),
+        statuses_(participant_, topics::kTaskStatus, qos::kStatusReader),
+        wrenches_(participant_, topics::kWrench, qos::kStreamReader),
+        states_(participant_, topics::kRobotState, qos::kStreamReader),
+        requests_(participant_, topics::kTaskRequest, qos::kRequestWriter),
+        yaw_(configured_yaw),
+        next_id_(static_cast<uint32_t>((realtime_ns() / 1000000) % 1000000000) + 1) {}
+
+  /// Waits for cell-force (a reader of task requests), a robot state not in fault and
+  /// unflagged wrenches, all steady for `settle` (no gap over 50 ms: services still
+  /// starting miss their deadlines), at most `timeout`. False if not; `missing` says what.
+  bool wait_ready(std::chrono::seconds timeout, std::chrono::milliseconds settle, std::string& missing) {
+    const int64_t t0 = monotonic_ns(), until = t0 + int64_t(timeout.count()) * 1000000000LL;
+    const int64_t settle_ns = int64_t(settle.count()) * 1000000LL, gap_ns = 50000000LL;
+    int64_t last_state = 0, last_wrench = 0, steady_since = t0;
+    msg::RobotState st;
+    msg::Wrench w;
+    while (monotonic_ns() < until && !stop_requested()) {
+      const int64_t now = monotonic_ns();
+      if (states_.take_latest(st) > 0) last_state = st.mode() != msg::MODE_FAULT ? now : 0;
+      if (wrenches_.take_latest(w) > 0) last_wrench = w.flags() == 0 ? now : 0;
+      const bool ok = requests_.matched() > 0 && last_state && now - last_state < gap_ns && last_wrench &&
+                      now - last_wrench < gap_ns;
+      if (!ok) steady_since = now;
+      if (now - steady_since >= settle_ns) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    const int64_t now = monotonic_ns();
+    missing = requests_.matched() == 0 ? "cell-force (nothing reads " + std::string(topics::kTaskRequest) + ")"
+              : !(last_state && now - last_state < gap_ns) ? "steady robot state out of fault (cell-motion)"
+              : !(last_wrench && now - last_wrench < gap_ns) ? "steady unflagged wrench (cell-sensor)"
+                                                             : "steady cell";
+    return false;
+  }
+
+  Outcome move(const Eigen::Vector4d& pose, double speed) override {
+    const Eigen::Vector3d from = pose_now().head<3>();
+    return run("move", {{"x", pose(0)}, {"y", pose(1)}, {"z", pose(2)}, {"theta", pose(3)}, {"speed", speed}},
+               5.0 + 3.0 * (pose.head<3>() - from).norm() / speed);
+  }
+  Outcome guarded(const Eigen::Vector2d& axis, double speed, double force, double max_travel) override {
+    return run("guarded",
+               {{"axis_x", axis.x()}, {"axis_y", axis.y()}, {"axis_z", 0.0}, {"speed", speed}, {"force", force},
+                {"max_travel", max_travel}},
+               5.0 + 2.0 * max_travel / speed);
+  }
+  Hold hold(double seconds) override {
+    // the samples of the hold only: what was queued before is dropped
+    msg::Wrench w;
+    msg::RobotState st;
+    wrenches_.take_latest(w);
+    states_.take_latest(st);
+    Hold h;
+    std::size_t poses = 0;
+    const int64_t until = monotonic_ns() + static_cast<int64_t>(seconds * 1e9);
+    while (monotonic_ns() < until && !stop_requested()) {
+      wrenches_.wait(std::chrono::milliseconds(5));
+      while (wrenches_.take(w)) {
+        if (w.flags() != 0) continue;  // a flagged sample is not a measurement
+        h.force += Eigen::Vector3d(w.force()[0], w.force()[1], w.force()[2]);
+        ++h.samples;
+      }
+      while (states_.take(st)) {
+        h.pose += Eigen::Vector4d(st.pose()[0], st.pose()[1], st.pose()[2], st.pose()[3]);
+        ++poses;
+      }
+    }
+    if (h.samples == 0 || poses == 0) return Hold{};
+    h.force /= double(h.samples);
+    h.pose /= double(poses);
+    return h;
+  }
+  double configured_sensor_yaw() const override { return yaw_; }
+
+ private:
+  Eigen::Vector4d pose_now() {
+    msg::RobotState st;
+    if (states_.take_latest(st) > 0) last_pose_ = Eigen::Vector4d(st.pose()[0], st.pose()[1], st.pose()[2], st.pose()[3]);
+    return last_pose_;
+  }
+
+  // one task: request, follow its status to the end; on a timeout or Ctrl-C, abort it
+  Outcome run(const std::string& strategy, const std::vector<std::pair<std::string, double>>& params,
+              double timeout_s) {
+    msg::TaskRequest request;
+    const uint32_t id = next_id_++;
+    request.task_id(id);
+    request.action(msg::TASK_START);
+    request.strategy(strategy);
+    for (const auto& [name, value] : params) {
+      msg::Parameter p;
+      p.name(name);
+      p.value(value);
+      request.parameters().push_back(p);
+    }
+    if (!requests_.write(request)) return {false, "cannot send the " + strategy + " task request"};
+    const int64_t deadline = monotonic_ns() + static_cast<int64_t>(timeout_s * 1e9);
+    msg::TaskStatus status;
+    while (true) {
+      if (stop_requested() || monotonic_ns() > deadline) {
+        msg::TaskRequest abort;
+        abort.task_id(id);
+        abort.action(msg::TASK_ABORT);
+        requests_.write(abort);
+        requests_.wait_acknowledged(std::chrono::milliseconds(500));
+        return {false, stop_requested() ? "interrupted, task aborted"
+                                        : "no end of the " + strategy + " task within " +
+                                              std::to_string(timeout_s) + " s, task aborted"};
+      }
+      statuses_.wait(std::chrono::milliseconds(5));
+      while (statuses_.take(status)) {
+        if (status.task_id() != id) continue;
+        const auto st = status.state();
+        if (st == msg::TASK_RUNNING || st == msg::TASK_IDLE) continue;
+        return {st == msg::TASK_SUCCEEDED, status.reason().to_string()};
+      }
+    }
+  }
+
+  cell::dds::Participant participant_;
+  cell::dds::Reader<msg::TaskStatusPubSubType> statuses_;
+  cell::dds::Reader<msg::WrenchPubSubType> wrenches_;
+  cell::dds::Reader<msg::RobotStatePubSubType> states_;
+  cell::dds::Writer<msg::TaskRequestPubSubType> requests_;
+  double yaw_;
+  uint32_t next_id_;
+  Eigen::Vector4d last_pose_ = Eigen::Vector4d::Zero();
+};
+
+void print_summary(const ProcedureResult& r, const std::string& where) {
+  std::cerr << "cell-calibrate: " << r.probes.size() << " contacts in " << r.passes.size() << " pass(es)" << where
+            << "; the cell ran with sensor.sensor_yaw_deg = " << r.configured_yaw_deg
+            << " (forces rotated back into the sensor frame)" << std::endl;
+}
+
+// Writes the contacts CSV if asked. Returns false (message printed) if it cannot.
+bool write_contacts(const Options& o, const ProcedureResult& r) {
+  if (o.contacts_out.empty()) return true;
+  std::ofstream out(o.contacts_out);
+  out << contacts_csv(r.contacts);
+  out.close();
+  if (!out) std::cerr << "cell-calibrate: " << o.contacts_out << ": cannot write; nothing written" << std::endl;
+  return bool(out);
+}
+
+// The procedure over DDS. Returns an exit code (>= 0) on failure, -1 with `report` set.
+int live(const Options& o, SensorFrameReport& report) {
+  ProcedureOptions procedure;
+  double yaw = 0.0;
   try {
-    report = fit_sensor_frame(read_contacts_csv_file(o.contacts), o.fit);
+    const ConfigNode root = ConfigNode::load_file(o.cell);
+    yaw = sensing::pipeline_config_from_config(root.section("sensor")).sensor_yaw;
+    procedure = procedure_options_from_config(root.section("calibration"));
+    if (o.points) procedure.points = o.points;
+  } catch (const ConfigError& e) {
+    std::cerr << "cell-calibrate: " << e.what() << "; nothing written" << std::endl;
+    return 2;
+  }
+  install_stop_handlers();  // Ctrl-C / SIGTERM: the running task is aborted, then we stop
+  try {
+    DdsProbingCell cell(o.domain, o.profiles, yaw);
+    std::string missing;
+    if (!cell.wait_ready(std::chrono::seconds(20), std::chrono::milliseconds(1000), missing)) {
+      std::cerr << "cell-calibrate: no cell on domain " << o.domain << ": no " << missing << "; nothing written"
+                << std::endl;
+      return 1;
+    }
+    const ProcedureResult r = run_sensor_frame_calibration(cell, procedure);
+    report = r.report;
+    print_summary(r, " over DDS on domain " + std::to_string(o.domain));
+    if (!write_contacts(o, r)) return 1;
   } catch (const CalibrationError& e) {
     std::cerr << "cell-calibrate: " << e.what() << "; nothing written" << std::endl;
     return 2;
+  } catch (const cell::dds::DdsError& e) {
+    std::cerr << "cell-calibrate: DDS: " << e.what() << "; nothing written" << std::endl;
+    return 1;
+  }
+  return -1;
+}
+
+// The procedure on the in-process cell. Returns the report, or an exit code (>= 0) on failure.
+int simulate(const Options& o, SensorFrameReport& report) {
+  evaluation::CellConfig config;
+  ProcedureOptions procedure;
+  try {
+    config = evaluation::cell_config_from_file(o.simulate);
+    procedure = procedure_options_from_config(ConfigNode::load_file(o.simulate).section("calibration"));
+    if (o.points) procedure.points = o.points;
+  } catch (const ConfigError& e) {
+    std::cerr << "cell-calibrate: " << e.what() << "; nothing written" << std::endl;
+    return 2;
+  }
+  try {
+    evaluation::InProcessCell cell(config);
+    cell.reset(o.seed_given ? o.seed : config.sim.seed);
+    InProcessProbingCell probe(cell);
+    const ProcedureResult r = run_sensor_frame_calibration(probe, procedure);
+    report = r.report;
+    std::ostringstream where;
+    where << ", " << cell.time() << " s simulated";
+    print_summary(r, where.str());
+    if (!write_contacts(o, r)) return 1;
+  } catch (const CalibrationError& e) {
+    std::cerr << "cell-calibrate: " << e.what() << "; nothing written" << std::endl;
+    return 2;
+  } catch (const ConfigError& e) {
+    std::cerr << "cell-calibrate: " << e.what() << "; nothing written" << std::endl;
+    return 2;
+  } catch (const sim::SimError& e) {
+    std::cerr << "cell-calibrate: simulation failed: " << e.what() << "; nothing written" << std::endl;
+    return 1;
+  }
+  return -1;
+}
+
+int main(int argc, char** argv) {
+  const Options o = parse(argc, argv);
+  SensorFrameReport report;
+  if (!o.simulate.empty() || !o.cell.empty()) {
+    const int rc = o.simulate.empty() ? live(o, report) : simulate(o, report);
+    if (rc >= 0) return rc;
+  } else {
+    try {
+      report = fit_sensor_frame(read_contacts_csv_file(o.contacts), o.fit);
+    } catch (const CalibrationError& e) {
+      std::cerr << "cell-calibrate: " << e.what() << "; nothing written" << std::endl;
+      return 2;
+    }
   }
   if (o.json)
     std::cout << to_json(report) << std::endl;

@@ -54,6 +54,7 @@ LearnConfig learn_config_from(const ConfigNode& s) {
   c.params.torque_max = s.number_or("torque_max", 0.05, 0.0, 100.0);
   c.params.use_fz = s.boolean_or("use_fz", true);
   c.params.min_dt = s.number_or("min_dt", 0.5, 0.0, 100.0);
+  c.params.compliance = s.number_or("compliance", 0.0, 0.0, 0.1);
   c.sync_period = s.number_or("sync_period", 0.05, 0.001, 10.0);
   return c;
 }

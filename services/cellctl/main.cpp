@@ -53,6 +53,7 @@ const char* kUsage =
     "commands:\n"
     "  task STRATEGY [NAME=VALUE ...] [--csv FILE] [--timeout S] [--id N]\n"
     "  tare\n"
+    "  learn TASK_ID [force_max=N] [torque_max=N*m] [min_dt=S]\n"
     "  state\n"
     "  wait-ready [--timeout S]\n"
     "  strategies\n"
@@ -246,6 +247,50 @@ int cmd_task(const Options& o) {
   }
 }
 
+// Asks cell-learn for a reference trajectory learnt from the recording of a task, and waits
+// for its answer (and the trajectory on the wire).
+int cmd_learn(const Options& o) {
+  if (o.rest.empty()) usage_error("learn: no task id given");
+  double id = 0;
+  if (!parse_number(o.rest[0], id) || id < 1 || id > 4e9 || id != std::floor(id))
+    usage_error("learn: task id '" + o.rest[0] + "' is not an integer in [1, 4e9]");
+  msg::LearnRequest r;
+  r.request_id(static_cast<uint64_t>(realtime_ns()));
+  r.task_id(static_cast<uint32_t>(id));
+  for (size_t i = 1; i < o.rest.size(); ++i) {
+    const std::string& a = o.rest[i];
+    const auto eq = a.find('=');
+    double v = 0;
+    if (eq == std::string::npos || !parse_number(a.substr(eq + 1), v) || v <= 0)
+      usage_error("learn: expected force_max=N, torque_max=N*m or min_dt=S with a value > 0, got '" + a + "'");
+    const std::string name = a.substr(0, eq);
+    if (name == "force_max") r.force_max(v);
+    else if (name == "torque_max") r.torque_max(v);
+    else if (name == "min_dt") r.min_dt(v);
+    else usage_error("learn: unknown parameter '" + name + "' (allowed: force_max, torque_max, min_dt)");
+  }
+  cell::dds::Participant participant(o.domain, "cellctl", o.profiles);
+  cell::dds::Reader<msg::LearnStatusPubSubType> statuses(participant, topics::kLearnStatus, qos::kStatusReader);
+  cell::dds::Writer<msg::LearnRequestPubSubType> requests(participant, topics::kLearnRequest, qos::kRequestWriter);
+  if (!wait_matched(requests, std::chrono::seconds(10))) {
+    std::cerr << "cellctl: no cell-learn on domain " << o.domain << std::endl;
+    return 2;
+  }
+  requests.write(r);
+  msg::LearnStatus s;
+  const int64_t until = monotonic_ns() + 30000000000LL;
+  while (monotonic_ns() < until && !stop_requested()) {
+    if (!statuses.wait(std::chrono::milliseconds(50))) continue;
+    while (statuses.take(s)) {
+      if (s.request_id() != r.request_id()) continue;
+      std::printf("%s: %s\n", s.request_ok() ? "learnt" : "not learnt", s.message().to_string().c_str());
+      return s.request_ok() ? 0 : 1;
+    }
+  }
+  std::cerr << "cellctl: no answer from cell-learn within 30 s" << std::endl;
+  return 2;
+}
+
 int cmd_tare(const Options& o) {
   cell::dds::Participant participant(o.domain, "cellctl", o.profiles);
   cell::dds::Writer<msg::SensorRequestPubSubType> w(participant, topics::kSensorRequest, qos::kRequestWriter);
@@ -341,6 +386,7 @@ int main(int argc, char** argv) {
   try {
     if (o.command == "task") return cmd_task(o);
     if (o.command == "tare") return cmd_tare(o);
+    if (o.command == "learn") return cmd_learn(o);
     if (o.command == "state") return cmd_state(o);
     if (o.command == "wait-ready") return cmd_wait_ready(o);
     if (o.command == "strategies") return cmd_strategies();

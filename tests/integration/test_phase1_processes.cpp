@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "cell/core/config.hpp"
 #include "support/cell_processes.hpp"
 
 using namespace cell;
@@ -120,8 +121,9 @@ TEST_F(Phase1Processes, KillingCellForceMidTaskStopsTheRobotWithinTheCommandTime
   EXPECT_NE(stopped->fault_reason().to_string().find("no command"), std::string::npos);
   if (last_applied == 0) last_applied = stopped->command_applied_ns();
   const double delay = double(stopped->header().stamp_ns() - last_applied) * 1e-9;
-  // command_timeout is 20 ms in deploy/config/cell-sim.yaml; one servo period of margin
-  EXPECT_LE(delay, 0.020 + 0.002) << "stopped " << delay * 1e3 << " ms after the last command";
+  // within the configured command timeout, plus two servo periods of margin
+  const double timeout = cell::ConfigNode::load_file(CELL_CONFIG_FILE).section("motion").number("command_timeout", 0, 1);
+  EXPECT_LE(delay, timeout + 0.002) << "stopped " << delay * 1e3 << " ms after the last command";
   // and it stays stopped: no motion after the stop
   const auto after = client_->collect_states(200ms);
   ASSERT_FALSE(after.empty());

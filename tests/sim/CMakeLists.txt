@@ -34,3 +34,33 @@ target_compile_definitions(test_phase2 PRIVATE
   CELL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config"
   CELL_TRACE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 add_test(NAME test_phase2 COMMAND test_phase2)
+
+# Phase 3 (pump motor: slide, then cylindrical seat; clean and dusty) and Phase 4 (screwing
+# the plug); write phase3_*.csv and phase4_*.csv traces into this build directory
+foreach(t test_phase3 test_phase4)
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE cell::evaluation GTest::gtest_main cell::warnings)
+  target_compile_definitions(${t} PRIVATE
+    CELL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config"
+    CELL_TRACE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_test(NAME ${t} COMMAND ${t})
+endforeach()
+
+# the sensor-frame calibration procedure (paper 2.2) on the ruler scene, in process; also
+# runs cell-calibrate --simulate
+add_executable(test_calibration_procedure test_calibration_procedure.cpp)
+target_link_libraries(test_calibration_procedure PRIVATE cell::calibration_procedure cell::evaluation
+                      GTest::gtest_main cell::warnings)
+target_compile_definitions(test_calibration_procedure PRIVATE
+  CELL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config"
+  CELL_CALIBRATE_BIN="$<TARGET_FILE:cell-calibrate>")
+add_dependencies(test_calibration_procedure cell-calibrate)
+add_test(NAME test_calibration_procedure COMMAND test_calibration_procedure)
+
+# Phase 2 learnt from one c-surface run, then followed open loop (Figures 8 and 9)
+add_executable(test_phase2_learning test_phase2_learning.cpp)
+target_link_libraries(test_phase2_learning PRIVATE cell::evaluation cell::learning GTest::gtest_main cell::warnings)
+target_compile_definitions(test_phase2_learning PRIVATE
+  CELL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config"
+  CELL_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_test(NAME test_phase2_learning COMMAND test_phase2_learning)

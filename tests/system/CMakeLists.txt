@@ -18,3 +18,8 @@ endif()
 # A real systemd in a container: start the cell, SIGKILL restart, watchdog restart.
 add_test(NAME system_nspawn_cell COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/nspawn_cell.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(system_nspawn_cell PROPERTIES LABELS system SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+
+# Two hosts in two network namespaces joined by a veth pair: Phase 1 over UDP (multicast and
+# discovery server profiles), traffic shown on the veth, a cut link stops the robot.
+add_test(NAME system_netns_phase1 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_phase1.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(system_netns_phase1 PROPERTIES LABELS system SKIP_RETURN_CODE 77 TIMEOUT 400 RUN_SERIAL TRUE)

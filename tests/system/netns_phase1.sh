@@ -5,12 +5,13 @@
 # directory bound over it), so the two sides cannot share memory. cell-sim, cell-sensor and
 # cell-motion run in A, cell-force and cellctl in B, every process with the UDP-only profile
 # generated for its side from deploy/dds/profiles-udp.xml, then from
-# deploy/dds/profiles-discovery-server.xml (the server, `fastdds discovery`, in A).
+# deploy/dds/profiles-discovery-server.xml (the server inside cell-motion, in A, from
+# deploy/dds/profiles-discovery-server-host.xml).
 #
 # For each profile: Phase 1 (wait-ready, move, active compliance) must succeed; the byte
 # counters of vethB must have grown by megabytes both ways; no Fast DDS shared-memory or
-# data-sharing file may appear in either /dev/shm; with the discovery server, no multicast
-# packet may reach vethB. Then, with the discovery server: cutting the link (vethB down) during
+# data-sharing file may appear in either /dev/shm; with the discovery server, neither side may
+# send a single multicast packet. Then, with the discovery server: cutting the link (vethB down) during
 # a move must fail the task on B's side (no wrench) and stop the robot on A's side (cell-motion
 # reports a command timeout).
 #
@@ -29,7 +30,6 @@ note() { printf '[%3ds] %s\n' $((SECONDS - t0)) "$*"; }
 [[ $(id -u) -eq 0 ]] || skip "needs root to create network namespaces"
 command -v ip >/dev/null || skip "ip (iproute2) not installed"
 command -v unshare >/dev/null || fail "unshare (util-linux) not installed"
-command -v fastdds >/dev/null || fail "fastdds (package fastdds-tools) not installed: needed for the discovery server"
 for b in cell-sim cell-sensor cell-motion cell-force cellctl; do
   [[ -x "$build/services/$b" ]] || fail "$build/services/$b not built"
 done
@@ -55,18 +55,8 @@ stop_one() {  # SIGTERM, up to 5 s, then SIGKILL; sets $rc to the exit code
   wait "$p" 2>/dev/null
   rc=$?
 }
-# `fastdds discovery` is a Python wrapper that runs fast-discovery-server as its child and
-# leaves it running when it gets SIGTERM itself: stop the child first, by its pid
-stop_server() {
-  local c
-  [[ -n "${pid[discovery-server]:-}" ]] || return 0
-  for c in $(pgrep -P "${pid[discovery-server]}"); do kill -TERM "$c" 2>/dev/null; done
-  stop_one "${pid[discovery-server]}"
-  unset 'pid[discovery-server]'
-}
 cleanup() {
   local name ns p
-  stop_server
   for name in "${!pid[@]}"; do stop_one "${pid[$name]}"; done
   pid=()
   if ((nets_made)); then
@@ -103,7 +93,7 @@ ip link set "cvb$$" netns "$nsB" || fail "move veth to $nsB"
 ip -n "$nsA" link set "cva$$" name vethA || fail "rename vethA"
 ip -n "$nsB" link set "cvb$$" name vethB || fail "rename vethB"
 for ns in "$nsA" "$nsB"; do
-  # no IPv6 on the wire: the multicast counter then counts DDS discovery only
+  # no IPv6 on the wire: only DDS talks on it
   ip netns exec "$ns" sysctl -qw net.ipv6.conf.all.disable_ipv6=1 net.ipv6.conf.default.disable_ipv6=1
   ip -n "$ns" link set lo up || fail "lo up in $ns"
 done
@@ -111,7 +101,7 @@ ip -n "$nsA" addr add "$addrA/30" dev vethA || fail "address on vethA"
 ip -n "$nsB" addr add "$addrB/30" dev vethB || fail "address on vethB"
 ip -n "$nsA" link set vethA up || fail "vethA up"
 ip -n "$nsB" link set vethB up || fail "vethB up"
-mkdir -p "$work/shm-a" "$work/shm-b" "$work/shm-ds"
+mkdir -p "$work/shm-a" "$work/shm-b"
 note "namespaces $nsA ($addrA) and $nsB ($addrB) joined by vethA-vethB; domain $domain"
 
 # --- the profiles of each host, from the templates (Fast DDS 2.9 expands no variables) ---
@@ -122,8 +112,11 @@ for side in a b; do
   sed -e "s/CELL_HOST_ADDRESS/$addr/" -e "s/CELL_DISCOVERY_SERVER_ADDRESS/$addrA/" \
     "$src/deploy/dds/profiles-discovery-server.xml" >"$work/ds-$side.xml"
 done
+sed "s/CELL_HOST_ADDRESS/$addrA/" "$src/deploy/dds/profiles-discovery-server-host.xml" >"$work/ds-server-a.xml"
 if grep -q 'CELL_[A-Z_]*ADDRESS' "$work"/*.xml; then fail "a placeholder was left in a generated profile"; fi
-grep -q "<port>$ds_port</port>" "$work/ds-b.xml" || fail "the discovery server port in the profile is not $ds_port"
+for f in ds-b.xml ds-server-a.xml; do
+  grep -q "<port>$ds_port</port>" "$work/$f" || fail "the discovery server port in $f is not $ds_port"
+done
 
 # in namespace NS with SHMDIR as its /dev/shm (private mount namespace): run the rest
 in_host() {
@@ -132,10 +125,19 @@ in_host() {
   ip netns exec "$ns" unshare --mount --propagation private \
     sh -c 'mount --bind "$0" /dev/shm && exec "$@"' "$shm" "$@"
 }
+# the same as a command line in $argv, to start in the background as a simple command: then $!
+# is the pid of the program itself (ip, unshare and sh exec into it), not of a subshell
+host_argv() {
+  local ns=$1 shm=$2
+  shift 2
+  argv=(ip netns exec "$ns" unshare --mount --propagation private
+        sh -c 'mount --bind "$0" /dev/shm && exec "$@"' "$shm" "$@")
+}
 start() {  # start NS SHMDIR PROFILE NAME: a service in the background
   local ns=$1 shm=$2 prof=$3 name=$4
-  in_host "$ns" "$shm" env CELL_DOMAIN="$domain" CELL_CONFIG="$config" \
-    "$build/services/$name" --profiles "$prof" >>"$work/$name.log" 2>&1 &
+  host_argv "$ns" "$shm" env CELL_DOMAIN="$domain" CELL_CONFIG="$config" \
+    "$build/services/$name" --profiles "$prof"
+  "${argv[@]}" >>"$work/$name.log" 2>&1 &
   pid[$name]=$!
 }
 stop() {  # stop NAME...: SIGTERM, and each must exit 0
@@ -151,6 +153,10 @@ ctl_b() {  # cellctl on host B
     "$build/services/cellctl" --profiles "$work/$profile-b.xml" "$@"
 }
 stat_b() { ip netns exec "$nsB" cat "/sys/class/net/vethB/statistics/$1"; }
+# IP multicast packets sent in namespace NS (IpExt OutMcastPkts; veth counts no multicast)
+mcast_out() {
+  ip netns exec "$1" awk '/^IpExt:/ { if (!n++) { for (i = 2; i <= NF; i++) if ($i == "OutMcastPkts") c = i } else print $c }' /proc/net/netstat
+}
 shm_files() { find "$work/shm-a" "$work/shm-b" -mindepth 1 2>/dev/null; }
 
 phase1() {
@@ -163,30 +169,33 @@ phase1() {
 }
 
 start_cell() {
+  local motion_profile="$work/$profile-a.xml"
+  [[ $profile == ds ]] && motion_profile="$work/ds-server-a.xml"  # the discovery server
+  start "$nsA" "$work/shm-a" "$motion_profile" cell-motion
   start "$nsA" "$work/shm-a" "$work/$profile-a.xml" cell-sim
   start "$nsA" "$work/shm-a" "$work/$profile-a.xml" cell-sensor
-  start "$nsA" "$work/shm-a" "$work/$profile-a.xml" cell-motion
   start "$nsB" "$work/shm-b" "$work/$profile-b.xml" cell-force
   ctl_b wait-ready --timeout 60 || fail "[$profile] the cell was not ready within 60 s"
 }
 
 run_phase1() {  # run_phase1 PROFILE
   profile=$1
-  local rx0 tx0 mc0 rx tx mc t
-  rx0=$(stat_b rx_bytes) tx0=$(stat_b tx_bytes) mc0=$(stat_b multicast)
+  local rx0 tx0 mca0 mcb0 rx tx mca mcb t
+  rx0=$(stat_b rx_bytes) tx0=$(stat_b tx_bytes) mca0=$(mcast_out "$nsA") mcb0=$(mcast_out "$nsB")
   start_cell
   note "[$profile] cell ready: cell-sim, cell-sensor, cell-motion in A; cell-force, cellctl in B"
   t=$SECONDS
   phase1 || fail "[$profile] Phase 1 over UDP"
-  rx=$(( $(stat_b rx_bytes) - rx0 )) tx=$(( $(stat_b tx_bytes) - tx0 )) mc=$(( $(stat_b multicast) - mc0 ))
-  note "[$profile] Phase 1 succeeded in $((SECONDS - t)) s; vethB received $((rx / 1024)) KiB (A->B: wrench, robot state), sent $((tx / 1024)) KiB (B->A: commands), $mc multicast packets received"
+  rx=$(( $(stat_b rx_bytes) - rx0 )) tx=$(( $(stat_b tx_bytes) - tx0 ))
+  mca=$(( $(mcast_out "$nsA") - mca0 )) mcb=$(( $(mcast_out "$nsB") - mcb0 ))
+  note "[$profile] Phase 1 succeeded in $((SECONDS - t)) s; vethB received $((rx / 1024)) KiB (A->B: wrench, robot state), sent $((tx / 1024)) KiB (B->A: commands); multicast packets sent: $mca in A, $mcb in B"
   # A->B carries the 1 kHz wrench and robot state, B->A the 1 kHz motion commands
   ((rx > 2 * 1024 * 1024)) || fail "[$profile] only $rx bytes reached B over the veth: the data did not cross the link"
   ((tx > 1024 * 1024)) || fail "[$profile] only $tx bytes left B over the veth: the commands did not cross the link"
   if [[ $profile == ds ]]; then
-    ((mc == 0)) || fail "[ds] $mc multicast packets reached B: discovery did not go through the server alone"
+    ((mca == 0 && mcb == 0)) || fail "[ds] multicast was sent ($mca in A, $mcb in B): discovery did not go through the server alone"
   else
-    ((mc > 0)) || fail "[udp] no multicast packet reached B: how did SIMPLE discovery work?"
+    ((mca > 0 && mcb > 0)) || fail "[udp] no multicast sent ($mca in A, $mcb in B): how did SIMPLE discovery work?"
   fi
   [[ -z "$(shm_files)" ]] || fail "[$profile] Fast DDS used shared memory: $(shm_files | tr '\n' ' ')"
 }
@@ -197,15 +206,10 @@ stop cell-force cell-motion cell-sensor cell-sim
 note "[udp] every service stopped cleanly"
 
 # --- 2. discovery server with profiles-discovery-server.xml ------------------------------
-# the server has a /dev/shm of its own (fastdds discovery keeps its default transports)
-in_host "$nsA" "$work/shm-ds" fastdds discovery -i 0 -l "$addrA" -p "$ds_port" >>"$work/discovery-server.log" 2>&1 &
-pid[discovery-server]=$!
-for _ in $(seq 50); do
-  grep -q "Server is running" "$work/discovery-server.log" && break
-  kill -0 "${pid[discovery-server]}" 2>/dev/null || fail "the discovery server exited"
-  sleep 0.1
-done
-note "[ds] discovery server 44.53.00.5f.45.50.52.4f.53.49.4d.41 on $addrA:$ds_port (in A)"
+# the server runs inside cell-motion (A), from profiles-discovery-server-host.xml: the
+# stand-alone `fastdds discovery` of Fast DDS 2.9.1 crashes on the cell's TaskRequest type
+# (eProsima/Fast-DDS#3296); every other process is a CLIENT of it
+note "[ds] discovery server 44.53.00.5f.45.50.52.4f.53.49.4d.41 on $addrA:$ds_port, in cell-motion (A)"
 run_phase1 ds
 
 # --- 3. cut the link during a task: the task fails, the robot stops ---------------------
@@ -225,7 +229,8 @@ ctl_rc=$?
 t_end=$(date +%s.%N)
 cat "$work/cut.out"
 [[ $ctl_rc -eq 1 ]] || fail "[cut] cellctl exited $ctl_rc after the link was cut, expected 1 (task failed)"
-grep -q "failed: no wrench" "$work/cut.out" || fail "[cut] the task did not fail for want of wrenches"
+# cell-force (B) checks the wrench's freshness first, then the robot state's
+grep -Eq "failed: no (wrench|robot state)" "$work/cut.out" || fail "[cut] the task did not fail for want of data from A"
 timeout_line=$(tail -n +"$((motion_lines + 1))" "$work/cell-motion.log" | grep -m1 "no command for")
 [[ -n "$timeout_line" ]] || fail "[cut] cell-motion did not report a command timeout"
 # the servo stops after motion.command_timeout (20 ms) without a command; allow a few periods
@@ -234,7 +239,6 @@ awk -v w="$waited_ms" 'BEGIN { exit !(w != "" && w <= 25) }' ||
   fail "[cut] cell-motion stopped after $waited_ms ms without commands, more than 25 ms"
 note "[cut] link cut: cellctl (B) saw the task fail $(awk -v a="$t_cut" -v b="$t_end" 'BEGIN { printf "%.2f", b - a }') s after the cut; cell-motion (A): ${timeout_line##*] }"
 [[ -z "$(shm_files)" ]] || fail "[cut] Fast DDS used shared memory: $(shm_files | tr '\n' ' ')"
-stop cell-force cell-motion cell-sensor cell-sim
-stop_server
+stop cell-force cell-sensor cell-sim cell-motion
 
 echo "PASSED: Phase 1 across two network namespaces over UDP (multicast and discovery server), link cut stops the robot ($((SECONDS - t0)) s)"

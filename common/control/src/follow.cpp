@@ -32,11 +32,11 @@ FollowStrategy::FollowStrategy(const Parameters& p, std::shared_ptr<const learni
       stop_force_(p.get("stop_force")),
       max_speed_(p.get("max_speed")) {
   if (!ref_) throw ParameterError("follow: no reference trajectory yet (learn one with cell-learn first)");
-  const auto& cps = ref_->control_points();
-  if (cps.size() >= 2) {
-    const Eigen::Vector3d d = cps.back().pose.head<3>() - cps[cps.size() - 2].pose.head<3>();
-    if (d.norm() > 1e-9) end_direction_ = d.normalized();
-  }
+  // the direction of the last fifth of the reference (not of its last segment, which a
+  // point taken in contact can turn)
+  const double span = ref_->t_end() - ref_->t0();
+  const Eigen::Vector3d d = ref_->pose(ref_->t_end()).head<3>() - ref_->pose(ref_->t_end() - 0.2 * span).head<3>();
+  if (d.norm() > 1e-9) end_direction_ = d.normalized();
 }
 
 void FollowStrategy::start(const Measurement& m) {

@@ -5,12 +5,13 @@
 #include "cell/control/follow.hpp"
 #include "cell/control/guarded.hpp"
 #include "cell/control/move.hpp"
+#include "cell/control/screw.hpp"
 
 namespace cell::control {
 
 const std::vector<std::string>& strategy_names() {
   static const std::vector<std::string> names = {"move", "guarded", "active-compliance",
-                                                "c-surface", "hybrid-fixed", "hybrid-tool", "follow"};
+                                                "c-surface", "hybrid-fixed", "hybrid-tool", "follow", "screw"};
   return names;
 }
 
@@ -22,6 +23,7 @@ const ParameterSpecs& strategy_parameters(const std::string& name) {
   if (name == "hybrid-fixed") return HybridFixedStrategy::specs();
   if (name == "hybrid-tool") return HybridToolStrategy::specs();
   if (name == "follow") return FollowStrategy::specs();
+  if (name == "screw") return ScrewStrategy::specs();
   std::string allowed;
   for (const auto& n : strategy_names()) allowed += (allowed.empty() ? "" : ", ") + n;
   throw ParameterError("unknown strategy '" + name + "'; allowed: " + allowed);
@@ -37,6 +39,7 @@ std::unique_ptr<Strategy> make_strategy(const std::string& name, const NamedValu
   if (name == "c-surface") return std::make_unique<CSurfaceStrategy>(p);
   if (name == "hybrid-fixed") return std::make_unique<HybridFixedStrategy>(p);
   if (name == "hybrid-tool") return std::make_unique<HybridToolStrategy>(p);
+  if (name == "screw") return std::make_unique<ScrewStrategy>(p);
   return std::make_unique<ActiveComplianceStrategy>(p);
 }
 

@@ -144,7 +144,7 @@ void InProcessCell::idle(double seconds) {
 }
 
 TaskResult InProcessCell::run_task(const std::string& strategy, const control::NamedValues& params,
-                                   double timeout_s, Trace* trace) {
+                                   double timeout_s, Trace* trace, const control::StrategyInputs& inputs) {
   const auto wall0 = std::chrono::steady_clock::now();
   TaskResult res;
   res.strategy = strategy;
@@ -165,7 +165,7 @@ TaskResult InProcessCell::run_task(const std::string& strategy, const control::N
   try {
     const auto it = config_.force.defaults.find(strategy);
     s = control::make_strategy(strategy, it == config_.force.defaults.end() ? control::NamedValues{} : it->second,
-                               params, "in-process task (" + strategy + ")");
+                               params, "in-process task (" + strategy + ")", inputs);
   } catch (const control::ParameterError& e) {
     return finish(TaskState::rejected, e.what());
   }

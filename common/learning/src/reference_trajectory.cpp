@@ -64,6 +64,8 @@ std::vector<std::size_t> select_samples(const std::vector<RunSample>& run,
     throw LearningError("force_max must be a finite number >= 0 [N]");
   if (!(p.torque_max >= 0.0) || !std::isfinite(p.torque_max))
     throw LearningError("torque_max must be a finite number >= 0 [N*m]");
+  if (!(p.compliance >= 0.0) || !std::isfinite(p.compliance))
+    throw LearningError("compliance must be a finite number >= 0 [m/N]");
   if (!(p.min_dt >= 0.0) || !std::isfinite(p.min_dt))
     throw LearningError("min_dt must be a finite number >= 0 [s]");
   if (run.size() < 2)
@@ -302,7 +304,12 @@ ReferenceTrajectory learn_reference_trajectory(const std::vector<RunSample>& run
   if (kept.size() < 2)
     throw LearningError("fewer than 2 control points selected from the run");
   std::vector<ControlPoint> points;
-  for (std::size_t i : kept) points.push_back({run[i].t, run[i].pose});
+  for (std::size_t i : kept) {
+    ControlPoint c{run[i].t, run[i].pose};
+    // where the part was, not where the robot was: the wrist gave way by compliance * F
+    c.pose.head<2>() += params.compliance * run[i].force.head<2>();
+    points.push_back(c);
+  }
   return ReferenceTrajectory::from_control_points(std::move(points));
 }
 

@@ -104,7 +104,7 @@ class InProcessCell {
   /// aborted, the robot stopped). Defaults from force.strategies, overridden by `params`.
   /// A bad parameter or a cell not ready (flagged wrench, robot fault) gives `rejected`.
   TaskResult run_task(const std::string& strategy, const control::NamedValues& params, double timeout_s,
-                      Trace* trace = nullptr);
+                      Trace* trace = nullptr, const control::StrategyInputs& inputs = {});
   /// The `move` strategy to `pose` (speed 0: its default). 
   TaskResult move_to(const Pose& pose, double speed = 0.0, double timeout_s = 30.0);
   /// Ticks with no task for `seconds` (the servo holds / stays stopped).

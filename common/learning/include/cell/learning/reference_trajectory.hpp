@@ -58,6 +58,11 @@ struct LearningParams {
   double torque_max = 0.05;  ///< [N·m] ... and |Mz| <= torque_max
   bool use_fz = true;        ///< ‖F‖ over (Fx, Fy, Fz); false: over (Fx, Fy) only
   double min_dt = 0.5;       ///< [s] minimum time between two control points (>= 0)
+  /// [m/N] lateral compliance between the robot and the part (the passive wrist: 1/k).
+  /// A control point is moved by compliance * (Fx, Fy), to where the part was rather than
+  /// where the robot was: a run that slid along a wall then yields a reference that clears
+  /// it. 0 (the paper's method): the robot's recorded poses as they are.
+  double compliance = 0.0;
 };
 
 struct ControlPoint {
