@@ -80,3 +80,6 @@ force:
     guarded:
       speed: 0.005
       force: 40
+
+task:                                # the nominal task of this cell (cell-eval, demo)
+  start: [0.55, 0.0, 0.08, 0.0]      # the key 8 mm above the slide's chamfer, on the seat's axis

@@ -83,3 +83,6 @@ force:
       stall_time: 5.0
       contact_timeout: 20.0
       max_force: 40.0
+
+task:                                # the nominal task of this cell (cell-eval, demo)
+  start: [0.548, 0.0, 0.067, 0.0]    # the drive pins 2 mm above the plug's drive, grasp 2 mm off its axis

@@ -40,8 +40,11 @@ robot:                               # 800 mm-reach SCARA (datasheet-class value
 motion:
   driver: sim
   rate_hz: 1000
-  command_timeout: 0.02              # [s] no command for this long: the robot stops
-  state_timeout: 0.03                # [s] no joint state for this long: fault
+  command_timeout: 0.05              # [s] no command for this long: the robot stops (50 ms: a
+                                     # process on a shared 2-core VM can be descheduled for 20+ ms;
+                                     # on a real-time kernel use 10 to 20 ms)
+  state_timeout: 0.1                 # [s] no joint state for this long: fault (the simulator, a
+                                     # process on a shared VM, can be late by tens of ms; a real arm: less)
   max_linear_speed: 0.25             # [m/s]
   max_angular_speed: 3.0             # [rad/s]
   pose_linear_speed: 0.05
@@ -54,8 +57,9 @@ motion:
     z: [0.01, 0.25]                  # [m] TCP height: the probe's tip 10 mm above the table top (z = 0)
 
 force:
-  wrench_timeout: 0.03               # [s] no wrench for this long: the task fails, robot stopped
-  state_timeout: 0.03                # [s]
+  wrench_timeout: 0.1                # [s] no fresh wrench for this long: the task fails, robot stopped
+                                     # (meanwhile, from 3 ms on, the robot is held still)
+  state_timeout: 0.1                 # [s] no robot state for this long: the task fails
   limits:
     force: 200                       # [N] any |F| above aborts the task
     torque: 20                       # [N*m]
@@ -75,9 +79,10 @@ learn:
   force_max: 1.0                     # [N] samples with |F| <= force_max are control points...
   torque_max: 0.05                   # [N*m] ... and |Mz| <= torque_max
   min_dt: 0.5                        # [s] minimum time between two control points
+  compliance: 0.0005                 # [m/N] the wrist's 1/(2000 N/m): points moved to where the part was
   sync_period: 0.05                  # [s] fsync period of the recordings: at most this much is at risk
 
-calibration:                         # read by cell-calibrate --simulate (paper 2.2)
+calibration:                         # read by cell-calibrate --simulate / --cell (paper 2.2)
   # what the operator knows roughly: a point on the ruler's face toward the robot and the
   # ruler's direction (true: face through (0.540219, 0.012079), 78 deg, deploy/scenes/ruler.xml;
   # told 5 mm and 2 deg off, on purpose)

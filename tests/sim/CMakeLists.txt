@@ -64,3 +64,10 @@ target_compile_definitions(test_phase2_learning PRIVATE
   CELL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config"
   CELL_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 add_test(NAME test_phase2_learning COMMAND test_phase2_learning)
+
+# The paper's claims as success rates over 20 random trials each, through cell-eval
+foreach(claim phase1-guarded phase1-active-compliance phase2 phase3-clean phase4-screw deterministic)
+  add_test(NAME paper_claim_${claim}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paper_claims.py $<TARGET_FILE:cell-eval> ${claim})
+  set_tests_properties(paper_claim_${claim} PROPERTIES LABELS claims TIMEOUT 900)
+endforeach()

@@ -11,7 +11,7 @@
 # For each profile: Phase 1 (wait-ready, move, active compliance) must succeed; the byte
 # counters of vethB must have grown by megabytes both ways; no Fast DDS shared-memory or
 # data-sharing file may appear in either /dev/shm; with the discovery server, neither side may
-# send a single multicast packet. Then, with the discovery server: cutting the link (vethB down) during
+# send multicast beyond the kernel's IGMP reports. Then, with the discovery server: cutting the link (vethB down) during
 # a move must fail the task on B's side (no wrench) and stop the robot on A's side (cell-motion
 # reports a command timeout).
 #
@@ -113,7 +113,7 @@ for side in a b; do
     "$src/deploy/dds/profiles-discovery-server.xml" >"$work/ds-$side.xml"
 done
 sed "s/CELL_HOST_ADDRESS/$addrA/" "$src/deploy/dds/profiles-discovery-server-host.xml" >"$work/ds-server-a.xml"
-if grep -q 'CELL_[A-Z_]*ADDRESS' "$work"/*.xml; then fail "a placeholder was left in a generated profile"; fi
+if grep -q '<address>CELL_' "$work"/*.xml; then fail "a placeholder was left in a generated profile"; fi
 for f in ds-b.xml ds-server-a.xml; do
   grep -q "<port>$ds_port</port>" "$work/$f" || fail "the discovery server port in $f is not $ds_port"
 done
@@ -192,10 +192,13 @@ run_phase1() {  # run_phase1 PROFILE
   # A->B carries the 1 kHz wrench and robot state, B->A the 1 kHz motion commands
   ((rx > 2 * 1024 * 1024)) || fail "[$profile] only $rx bytes reached B over the veth: the data did not cross the link"
   ((tx > 1024 * 1024)) || fail "[$profile] only $tx bytes left B over the veth: the commands did not cross the link"
+  # SIMPLE discovery announces every participant by multicast every 0.5 s; with the server
+  # only the kernel's IGMP reports remain (3 when the first socket joins the DDS group, which
+  # Fast DDS still does), far fewer than one announcement round
   if [[ $profile == ds ]]; then
-    ((mca == 0 && mcb == 0)) || fail "[ds] multicast was sent ($mca in A, $mcb in B): discovery did not go through the server alone"
+    ((mca <= 6 && mcb <= 6)) || fail "[ds] $mca multicast packets sent in A, $mcb in B: discovery did not go through the server alone"
   else
-    ((mca > 0 && mcb > 0)) || fail "[udp] no multicast sent ($mca in A, $mcb in B): how did SIMPLE discovery work?"
+    ((mca > 20 && mcb > 20)) || fail "[udp] only $mca multicast packets sent in A, $mcb in B: how did SIMPLE discovery work?"
   fi
   [[ -z "$(shm_files)" ]] || fail "[$profile] Fast DDS used shared memory: $(shm_files | tr '\n' ' ')"
 }
@@ -213,10 +216,9 @@ note "[ds] discovery server 44.53.00.5f.45.50.52.4f.53.49.4d.41 on $addrA:$ds_po
 run_phase1 ds
 
 # --- 3. cut the link during a task: the task fails, the robot stops ---------------------
-# a fresh scene (the plug is on the pins now): restart the simulator, wait for the cell
-stop cell-sim
-start "$nsA" "$work/shm-a" "$work/ds-a.xml" cell-sim
-ctl_b wait-ready --timeout 60 || fail "[cut] the cell was not ready after restarting cell-sim"
+# a fresh cell and scene (the plug is on the pins now)
+stop cell-force cell-sensor cell-sim cell-motion
+start_cell
 motion_lines=$(wc -l <"$work/cell-motion.log")
 ctl_b task move x=0.552 y=0 z=0.065 theta=0 --timeout 30 >"$work/cut.out" 2>&1 &
 ctl=$!
@@ -233,10 +235,12 @@ cat "$work/cut.out"
 grep -Eq "failed: no (wrench|robot state)" "$work/cut.out" || fail "[cut] the task did not fail for want of data from A"
 timeout_line=$(tail -n +"$((motion_lines + 1))" "$work/cell-motion.log" | grep -m1 "no command for")
 [[ -n "$timeout_line" ]] || fail "[cut] cell-motion did not report a command timeout"
-# the servo stops after motion.command_timeout (20 ms) without a command; allow a few periods
+# the servo stops once motion.command_timeout has passed without a command (cell-motion logs
+# the configured value at start-up); allow a few servo periods more
+limit_ms=$(sed -n 's/.*command timeout \([0-9.]*\) ms.*/\1/p' "$work/cell-motion.log" | tail -1)
 waited_ms=$(sed -n 's/.*no command for \([0-9.]*\) ms.*/\1/p' <<<"$timeout_line")
-awk -v w="$waited_ms" 'BEGIN { exit !(w != "" && w <= 25) }' ||
-  fail "[cut] cell-motion stopped after $waited_ms ms without commands, more than 25 ms"
+awk -v w="$waited_ms" -v l="$limit_ms" 'BEGIN { exit !(w != "" && l != "" && w <= l + 5) }' ||
+  fail "[cut] cell-motion stopped after ${waited_ms:-?} ms without commands; its command timeout is ${limit_ms:-?} ms"
 note "[cut] link cut: cellctl (B) saw the task fail $(awk -v a="$t_cut" -v b="$t_end" 'BEGIN { printf "%.2f", b - a }') s after the cut; cell-motion (A): ${timeout_line##*] }"
 [[ -z "$(shm_files)" ]] || fail "[cut] Fast DDS used shared memory: $(shm_files | tr '\n' ' ')"
 stop cell-force cell-sensor cell-sim cell-motion

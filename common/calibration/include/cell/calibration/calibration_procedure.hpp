@@ -32,9 +32,10 @@
 // pushed against the ruler sticks, the compliant wrist deflects along the way the tool
 // actually moved since the touch, and the force follows that, not the normal. In the
 // simulated cell (μ = 0.3, told direction 2° off) a plain guarded contact biases α by the
-// approach error (2.1°), and even along the exact normal by 0.2° (the arm's joint servos
-// yield anisotropically under the 4 N, so the tool's path turns off the commanded axis).
-// The slide removes both (the cone's two edges are symmetric about the true normal).
+// approach error (−2.1°), and even along the fitted normal by −0.17 .. −0.31° (the arm's
+// joint servos yield anisotropically under the 4 N, so the tool's path turns off the
+// commanded axis). The slide removes both (the cone's two edges are symmetric about the
+// true normal): −0.07 .. +0.05° over four seeds, the spread of the tare's own noise.
 // Passes (`passes` = 2, the default): the contact positions do not depend on the sensor,
 // so pass 1 fits the ruler's line from them and pass 2 probes again along the fitted
 // normal, at points on the fitted line; only pass 2's contacts go into the reported fit.

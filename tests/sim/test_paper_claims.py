@@ -1,0 +1,85 @@
+#!/usr/bin/python3
+"""The paper's claims as success rates over random trials, checked through cell-eval.
+
+  test_paper_claims.py CELL_EVAL CLAIM [--out DIR]
+
+Each claim runs cell-eval (one process, the services' components against the simulator)
+over at least 20 trials with random start errors and a fixed seed, then checks the table.
+"""
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+
+TRIALS = "20"
+
+# claim: (cell-eval arguments, [(strategy, offset_mm, min_rate, max_rate)], what the paper says)
+CLAIMS = {
+    "phase1-guarded": (["--phase", "1", "--strategy", "guarded", "--offset-mm", "2,4"],
+                       [("guarded", 2.0, 0.9, 1.0), ("guarded", 4.0, 0.0, 0.3)],
+                       "2.3.1: the guarded move fails only beyond 3 mm of lateral error"),
+    "phase1-active-compliance": (["--phase", "1", "--strategy", "active-compliance", "--offset-mm", "2,4"],
+                                 [("active-compliance", 2.0, 0.9, 1.0), ("active-compliance", 4.0, 0.9, 1.0)],
+                                 "2.3.2: no failure with errors up to 4 mm"),
+    "phase2": (["--phase", "2", "--strategy", "c-surface,hybrid-fixed,hybrid-tool", "--offset-mm", "1",
+                "--angle-deg", "1"],
+               [("c-surface", 1.0, 0.8, 1.0), ("hybrid-fixed", 1.0, 0.0, 0.2), ("hybrid-tool", 1.0, 0.0, 0.2)],
+               "2.4: the C-surface controller succeeds where fixed and tool compliance frames fail"),
+    "phase3-clean": (["--phase", "3", "--strategy", "active-compliance", "--offset-mm", "2"],
+                     [("active-compliance", 2.0, 0.9, 1.0)],
+                     "2.5: the pump motor goes in with the Phase 1 algorithm, lateral errors corrected"),
+    "phase4-screw": (["--phase", "4", "--strategy", "screw", "--offset-mm", "1"],
+                     [("screw", 1.0, 0.9, 1.0)],
+                     "2.6: the screwing primitive screws (to its 150 degree rotation limit)"),
+}
+
+
+def main():
+    if len(sys.argv) < 3 or sys.argv[2] not in CLAIMS and sys.argv[2] != "deterministic":
+        sys.exit("usage: test_paper_claims.py CELL_EVAL {%s|deterministic}" % "|".join(CLAIMS))
+    cell_eval, claim = sys.argv[1], sys.argv[2]
+    out = tempfile.mkdtemp(prefix="cell-claims-")
+    if claim == "deterministic":
+        # the same seed gives the same table, whatever the number of threads
+        tables = []
+        for jobs in ("1", "2"):
+            path = os.path.join(out, "t%s.csv" % jobs)
+            subprocess.run([cell_eval, "--phase", "1", "--strategy", "guarded", "--offset-mm", "3.5", "--trials", "4",
+                            "--seed", "11", "--jobs", jobs, "--csv", path], check=True, stdout=subprocess.DEVNULL)
+            with open(path) as f:
+                tables.append(f.read())
+        if tables[0] != tables[1]:
+            print("FAILED: the same seed gave different tables with 1 and 2 threads:\n%s\n%s" % tuple(tables))
+            return 1
+        print("same seed, same table with 1 and 2 threads:\n" + tables[0])
+        return 0
+    args, expected, paper = CLAIMS[claim]
+    path = os.path.join(out, claim + ".csv")
+    r = subprocess.run([cell_eval] + args + ["--trials", TRIALS, "--seed", "2026", "--csv", path],
+                       capture_output=True, text=True)
+    print(r.stdout + r.stderr)
+    if r.returncode != 0:
+        print("FAILED: cell-eval exited with %d" % r.returncode)
+        return 1
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    failures = []
+    for strategy, offset, lo, hi in expected:
+        row = [x for x in rows if x["strategy"] == strategy and abs(float(x["offset_mm"]) - offset) < 1e-9]
+        if len(row) != 1:
+            failures.append("no row for %s at %.1f mm" % (strategy, offset))
+            continue
+        rate = float(row[0]["success_rate"])
+        ok = lo <= rate <= hi
+        print("%s %s at %.1f mm: success rate %.0f%% (expected %.0f%% to %.0f%%)%s" % (
+            "ok    " if ok else "FAILED", strategy, offset, rate * 100, lo * 100, hi * 100,
+            "" if ok else "; e.g. " + row[0]["example_failure"]))
+        if not ok:
+            failures.append(strategy)
+    print("paper, " + paper)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
