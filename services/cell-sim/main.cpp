@@ -94,21 +94,4 @@ int run(const ServiceArgs& args) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  log_set_component("cell-sim");
-  install_stop_handlers();
-  ServiceArgs args = parse_service_args(argc, argv, kUsage);
-  if (!args.extra_error.empty()) {
-    log_error(args.extra_error);
-    return 2;
-  }
-  try {
-    return run(args);
-  } catch (const ConfigError& e) {
-    log_error(std::string("configuration: ") + e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    log_error(e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return run_service(argc, argv, "cell-sim", kUsage, run); }

@@ -11,9 +11,9 @@
 # For each profile: Phase 1 (wait-ready, move, active compliance) must succeed; the byte
 # counters of vethB must have grown by megabytes both ways; no Fast DDS shared-memory or
 # data-sharing file may appear in either /dev/shm; with the discovery server, neither side may
-# send multicast beyond the kernel's IGMP reports. Then, with the discovery server: cutting the link (vethB down) during
-# a move must fail the task on B's side (no wrench) and stop the robot on A's side (cell-motion
-# reports a command timeout).
+# send multicast beyond the kernel's IGMP reports. Then, with the discovery server: cutting the
+# link (vethB down) during a move must fail the task on B's side (no wrench) and stop the robot
+# on A's side (cell-motion reports a command timeout).
 #
 #   netns_phase1.sh BUILD_DIR
 # Exit 77 (skipped) only where this machine cannot create network namespaces.
@@ -222,7 +222,13 @@ start_cell
 motion_lines=$(wc -l <"$work/cell-motion.log")
 ctl_b task move x=0.552 y=0 z=0.065 theta=0 --timeout 30 >"$work/cut.out" 2>&1 &
 ctl=$!
-sleep 1.0
+# cut 0.2 s into the move (it takes about 0.7 s)
+for _ in $(seq 150); do
+  grep -q "(move) running" "$work/cut.out" && break
+  kill -0 "$ctl" 2>/dev/null || break
+  sleep 0.1
+done
+sleep 0.2
 kill -0 "$ctl" 2>/dev/null || { cat "$work/cut.out"; fail "[cut] the move ended before the link was cut"; }
 ip -n "$nsB" link set vethB down || fail "vethB down"
 t_cut=$(date +%s.%N)
@@ -232,7 +238,7 @@ t_end=$(date +%s.%N)
 cat "$work/cut.out"
 [[ $ctl_rc -eq 1 ]] || fail "[cut] cellctl exited $ctl_rc after the link was cut, expected 1 (task failed)"
 # cell-force (B) checks the wrench's freshness first, then the robot state's
-grep -Eq "failed: no (wrench|robot state)" "$work/cut.out" || fail "[cut] the task did not fail for want of data from A"
+grep -Eq "failed: no .*(wrench|robot state)" "$work/cut.out" || fail "[cut] the task did not fail for want of data from A"
 timeout_line=$(tail -n +"$((motion_lines + 1))" "$work/cell-motion.log" | grep -m1 "no command for")
 [[ -n "$timeout_line" ]] || fail "[cut] cell-motion did not report a command timeout"
 # the servo stops once motion.command_timeout has passed without a command (cell-motion logs

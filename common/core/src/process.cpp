@@ -7,6 +7,8 @@
 #include <cstring>
 #include <iostream>
 
+#include "cell/core/config.hpp"
+#include "cell/core/log.hpp"
 #include "cell/core/periodic.hpp"
 
 namespace cell {
@@ -94,6 +96,29 @@ ServiceArgs parse_service_args(int argc, char** argv, const std::string& usage) 
   }
   if (args.config_path.empty()) args.extra_error = "no configuration: give --config FILE or set CELL_CONFIG";
   return args;
+}
+
+int run_service(int argc, char** argv, const std::string& name, const std::string& usage,
+                const std::function<int(const ServiceArgs&)>& body) {
+  log_set_component(name);
+  install_stop_handlers();
+  const ServiceArgs args = parse_service_args(argc, argv, usage);
+  if (!args.extra_error.empty()) {
+    log_error(args.extra_error);
+    return 2;
+  }
+  try {
+    return body(args);
+  } catch (const ConfigError& e) {
+    log_error(std::string("configuration: ") + e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    log_error(std::string("configuration: ") + e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    log_error(e.what());
+    return 1;
+  }
 }
 
 }  // namespace cell

@@ -3,6 +3,7 @@
 // when it is ready and that its loop is alive, and read its common command line.
 
 #include <atomic>
+#include <functional>
 #include <string>
 
 namespace cell {
@@ -36,5 +37,12 @@ struct ServiceArgs {
 /// Parses the common flags; anything unknown is an error (returned in extra_error).
 /// @param usage text printed by --help
 ServiceArgs parse_service_args(int argc, char** argv, const std::string& usage);
+
+/// The one boundary of a service's process: names the log, installs the stop handlers,
+/// parses the common flags and runs `body`, catching at this boundary what it throws.
+/// Exit codes: body's result; 2 for a bad command line or configuration (ConfigError, or an
+/// std::invalid_argument such as a bad strategy parameter); 1 for any other error.
+int run_service(int argc, char** argv, const std::string& name, const std::string& usage,
+                const std::function<int(const ServiceArgs&)>& body);
 
 }  // namespace cell
