@@ -58,3 +58,13 @@ target_compile_definitions(integration_cellctl PRIVATE
   CELL_TEST_LOG_DIR="${CMAKE_BINARY_DIR}/test-logs")
 add_dependencies(integration_cellctl cellctl cell-sim cell-sensor cell-motion)
 gtest_discover_tests(integration_cellctl PROPERTIES RUN_SERIAL TRUE TIMEOUT 120 LABELS integration)
+
+add_executable(integration_phase2 test_phase2_processes.cpp)
+target_include_directories(integration_phase2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(integration_phase2 PRIVATE cell::dds cell::evaluation GTest::gtest_main cell::warnings)
+target_compile_definitions(integration_phase2 PRIVATE
+  CELL_SERVICES_DIR="${CMAKE_BINARY_DIR}/services"
+  CELL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config"
+  CELL_TEST_LOG_DIR="${CMAKE_BINARY_DIR}/test-logs")
+add_dependencies(integration_phase2 cell-sim cell-sensor cell-motion cell-force)
+gtest_discover_tests(integration_phase2 PROPERTIES RUN_SERIAL TRUE TIMEOUT 300 LABELS integration)
