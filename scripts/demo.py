@@ -6,7 +6,7 @@ private DDS domain with the phase's configuration, moves the part to its start p
 the offset, runs the task through cellctl while recording positions and forces, and stops
 the processes. Prints a table, writes the records as CSV and plots like the paper's
 figures: Phase 1 as Figures 3 and 4 (x, y, z and Fx, Fy, Fz), Phase 2 as Figure 7
-(x, y, theta and Fx, Fy, Mz).
+(x, y, theta and Fx, Fy, Mz), Phase 3 as Figure 10, Phase 4 as Figure 11.
 """
 import argparse
 import csv
@@ -27,12 +27,20 @@ PHASES = {
         ("active-compliance", 4.0, True)]),
     2: ("cell-sim-phase2.yaml", None, [
         ("c-surface", 0.0, True), ("hybrid-tool", 0.0, False), ("hybrid-fixed", 0.0, False)]),
+    # the paper's dusty slide fails; in our scene it seats (see README): expected=False marks
+    # what the paper reports, a success there is printed, not counted as a demo failure
+    3: ("cell-sim-phase3.yaml", (0.55, 0.0, 0.08, 0.0), [
+        ("active-compliance", 0.0, True), ("active-compliance", 2.0, True),
+        ("active-compliance", 0.0, False, "cell-sim-phase3-dust.yaml")]),
+    4: ("cell-sim-phase4.yaml", (0.548, 0.0, 0.067, 0.0), [("screw", 0.0, True), ("screw", 1.0, True)]),
 }
 
 
-def run_one(args, phase, strategy, offset_mm, out_dir):
-    config_name, start, _ = PHASES[phase]
-    name = "phase%d_%s_%0.1fmm" % (phase, strategy, offset_mm)
+def run_one(args, phase, strategy, offset_mm, out_dir, config_name=None):
+    default_config, start, _ = PHASES[phase]
+    variant = "" if config_name is None else "_" + config_name.split("-")[-1].split(".")[0]
+    config_name = config_name or default_config
+    name = "phase%d%s_%s_%0.1fmm" % (phase, variant, strategy, offset_mm)
     csv_path = os.path.join(out_dir, name + ".csv")
     config = os.path.join(CONFIG_DIR, config_name)
     with cellproc.Cell(args.build, config, os.path.join(out_dir, "logs", name)) as cell:
@@ -148,18 +156,18 @@ def plot(results, path, phase):
         if not d:
             continue
         t = d["t"]
-        for key, label in (("x", "x - x0"), ("y", "y - y0")) + ((("z", "z - z0"),) if phase == 1 else ()):
+        for key, label in (("x", "x - x0"), ("y", "y - y0")) + ((("z", "z - z0"),) if phase in (1, 3) else ()):
             row[0].plot(t, [(v - d[key][0]) * 1e3 for v in d[key]], label=label)
         row[0].set_ylabel("position [mm]")
         row[0].set_title("phase %d, %s, offset %s: %s" % (phase, r["strategy"], r["name"].split("_")[-1],
                                                           r["state"]), fontsize=9)
         row[0].legend(fontsize=7, loc="upper left")
-        if phase == 2:
+        if phase in (2, 4):
             theta = row[0].twinx()
             theta.plot(t, [math.degrees(v) for v in d["theta"]], color="k", linestyle="--", label="theta")
             theta.set_ylabel("theta [deg]")
             theta.legend(fontsize=7, loc="lower left")
-        for key in ("fx", "fy") + (("fz",) if phase == 1 else ()):
+        for key in ("fx", "fy") + (("fz",) if phase != 2 else ()):
             row[1].plot(t, d[key], label=key.upper())
         row[1].set_ylabel("force [N]")
         row[1].legend(fontsize=7, loc="upper left")
@@ -189,26 +197,29 @@ def main():
             p.error("--phases: %d is not one of %s" % (ph, sorted(PHASES)))
     results, unexpected = [], []
     for phase in phases:
-        for strategy, offset, expect in PHASES[phase][2]:
+        for run in PHASES[phase][2]:
+            strategy, offset, expect = run[:3]
+            config = run[3] if len(run) > 3 else None
             if args.only and strategy != args.only:
                 continue
-            r = run_one(args, phase, strategy, offset, args.out)
-            r.update(phase=phase, strategy=strategy, offset=offset, expected=expect)
+            r = run_one(args, phase, strategy, offset, args.out, config)
+            label = strategy + (" (dust)" if config and "dust" in config else "")
+            r.update(phase=phase, strategy=label, offset=offset, expected=expect)
             results.append(r)
             ok = r["state"] == "succeeded"
-            print("phase %d %-18s %4.1f mm  %-9s %s" % (phase, strategy, offset, r["state"], r["reason"]), flush=True)
+            print("phase %d %-18s %4.1f mm  %-9s %s" % (phase, label, offset, r["state"], r["reason"]), flush=True)
             if expect and not ok:
                 unexpected.append(r)
 
     print()
-    print("%-5s %-18s %9s %-10s %-9s %8s %8s %8s %8s" % ("phase", "strategy", "offset", "result", "expected",
+    print("%-5s %-24s %9s %-10s %-9s %8s %8s %8s %8s" % ("phase", "strategy", "offset", "result", "expected",
                                                         "time[s]", "|Fx|max", "|Fy|max", "|Fz|max"))
     with open(os.path.join(args.out, "results.csv"), "w") as f:
         f.write("phase,strategy,offset_mm,result,expected,time_s,peak_fx,peak_fy,peak_fz,reason\n")
         for r in results:
             pf = r.get("peak_force", [float("nan")] * 3)
             exp = "success" if r["expected"] else "failure"
-            print("%-5d %-18s %6.1f mm %-10s %-9s %8.2f %8.1f %8.1f %8.1f" % (
+            print("%-5d %-24s %6.1f mm %-10s %-9s %8.2f %8.1f %8.1f %8.1f" % (
                 r["phase"], r["strategy"], r["offset"], r["state"], exp, r.get("elapsed", float("nan")), *pf))
             f.write("%d,%s,%.1f,%s,%s,%.3f,%.2f,%.2f,%.2f,\"%s\"\n" % (
                 r["phase"], r["strategy"], r["offset"], r["state"], exp, r.get("elapsed", float("nan")), *pf,
