@@ -23,3 +23,4 @@ cell_unit_test(unit_reference_trajectory learning/test_reference_trajectory.cpp 
 cell_unit_test(unit_c_surface       control/test_c_surface.cpp          cell::control)
 cell_unit_test(unit_no_allocation   test_no_allocation.cpp              cell::motion cell::sensing cell::control)
 cell_unit_test(unit_screw           control/test_screw.cpp              cell::control)
+cell_unit_test(unit_follow control/test_follow.cpp cell::control cell::learning)
