@@ -1,4 +1,4 @@
-add_library(cell_dds src/participant.cpp)
+add_library(cell_dds src/participant.cpp src/task_client.cpp)
 target_include_directories(cell_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cell_dds PUBLIC cell::msgs cell::core fastrtps PRIVATE cell::warnings)
 target_compile_definitions(cell_dds PRIVATE

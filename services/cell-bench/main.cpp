@@ -60,6 +60,7 @@
 #include "cell/core/periodic.hpp"
 #include "cell/core/process.hpp"
 #include "cell/dds/participant.hpp"
+#include "cell/dds/task_client.hpp"
 #include "cell/dds/topics.hpp"
 #include "cellPubSubTypes.h"
 
@@ -584,57 +585,23 @@ struct TransportOptions {
   double cyclictest_p99_us = NAN;  // the idle floor, measured by the parent
 };
 
-/// Sends a task to cell-force and waits for its end. Returns the final state.
-msg::TaskState run_task(cell::dds::Writer<msg::TaskRequestPubSubType>& requests,
-                        cell::dds::Reader<msg::TaskStatusPubSubType>& statuses, uint32_t id,
-                        const std::string& strategy, const std::vector<std::pair<std::string, double>>& params,
-                        std::string& reason) {
-  msg::TaskRequest r;
-  r.task_id(id);
-  r.action(msg::TASK_START);
-  r.strategy(strategy);
-  for (const auto& [n, v] : params) {
-    msg::Parameter p;
-    p.name(n);
-    p.value(v);
-    r.parameters().push_back(p);
+/// Sends a task to cell-force and waits for its end (aborting it on Ctrl-C). Returns the
+/// final state.
+msg::TaskState run_task(cell::dds::TaskClient& tasks, uint32_t id, const std::string& strategy,
+                        const cell::dds::TaskParameters& params, std::string& reason) {
+  tasks.start(id, strategy, params);
+  const auto end = tasks.wait_end(id, std::chrono::seconds(120), {}, [] { return !stop_requested(); });
+  if (end) {
+    reason = end->reason().to_string();
+    return end->state();
   }
-  requests.write(r);
-  msg::TaskStatus st;
-  const int64_t until = monotonic_ns() + 120000 * kPeriodNs;
-  while (monotonic_ns() < until) {
-    if (stop_requested()) {
-      msg::TaskRequest abort;
-      abort.task_id(id);
-      abort.action(msg::TASK_ABORT);
-      requests.write(abort);
-      requests.wait_acknowledged(std::chrono::milliseconds(500));
-      reason = "interrupted";
-      return msg::TASK_ABORTED;
-    }
-    statuses.wait(std::chrono::milliseconds(20));
-    while (statuses.take(st)) {
-      if (st.task_id() != id) continue;
-      if (st.state() != msg::TASK_RUNNING && st.state() != msg::TASK_IDLE) {
-        reason = st.reason().to_string();
-        return st.state();
-      }
-    }
+  if (stop_requested()) {
+    tasks.abort(id);
+    reason = "interrupted";
+    return msg::TASK_ABORTED;
   }
   reason = "no end of task within 120 s";
   return msg::TASK_IDLE;
-}
-
-const char* state_name(msg::TaskState s) {
-  switch (s) {
-    case msg::TASK_IDLE: return "idle";
-    case msg::TASK_RUNNING: return "running";
-    case msg::TASK_SUCCEEDED: return "succeeded";
-    case msg::TASK_FAILED: return "failed";
-    case msg::TASK_ABORTED: return "aborted";
-    case msg::TASK_REJECTED: return "rejected";
-  }
-  return "?";
 }
 
 /// One transport, in the forked child: floors, the cell, the figures. Writes
@@ -695,8 +662,7 @@ int run_transport(const TransportOptions& o) {
                                                           &control_rec);
   cell::dds::Reader<msg::JointStatePubSubType> joints(participant, topics::kSimJointState, qos::kStreamReader,
                                                       &joint_rec);
-  cell::dds::Writer<msg::TaskRequestPubSubType> requests(participant, topics::kTaskRequest, qos::kRequestWriter);
-  cell::dds::Reader<msg::TaskStatusPubSubType> statuses(participant, topics::kTaskStatus, qos::kStatusReader);
+  cell::dds::TaskClient task_client(participant);
 
   std::vector<std::unique_ptr<Child>> services;
   const std::vector<std::string> names = {"cell-sim", "cell-sensor", "cell-motion", "cell-force"};
@@ -719,8 +685,8 @@ int run_transport(const TransportOptions& o) {
     const int64_t until = monotonic_ns() + 30000 * kPeriodNs;
     msg::TaskStatus st;
     bool force = false;
-    while (!(rec.robot_ok && rec.sensor_ok && force && requests.matched() > 0)) {
-      if (statuses.take_latest(st) > 0) force = true;
+    while (!(rec.robot_ok && rec.sensor_ok && force && task_client.requests().matched() > 0)) {
+      if (task_client.statuses().take_latest(st) > 0) force = true;
       for (auto& s : services)
         if (!s->running()) {
           std::cerr << "cell-bench [" << o.name << "] " << s->name() << " exited; see " << dir << "/" << s->name()
@@ -772,9 +738,9 @@ int run_transport(const TransportOptions& o) {
     for (const auto& s : steps) {
       if (stop_requested() || rec.applied >= uint64_t(o.samples)) break;
       std::string reason;
-      const msg::TaskState end = run_task(requests, statuses, ++task_id, s.strategy, s.params, reason);
+      const msg::TaskState end = run_task(task_client, ++task_id, s.strategy, s.params, reason);
       ++tasks;
-      std::cerr << "cell-bench [" << o.name << "] task " << s.strategy << " " << state_name(end) << ": " << reason
+      std::cerr << "cell-bench [" << o.name << "] task " << s.strategy << " " << cell::dds::to_string(end) << ": " << reason
                 << " (" << rec.applied.load() << " answered samples so far)" << std::endl;
       if (end != msg::TASK_SUCCEEDED) ++failed_tasks;
       if (end == msg::TASK_REJECTED || end == msg::TASK_IDLE) std::this_thread::sleep_for(std::chrono::seconds(1));

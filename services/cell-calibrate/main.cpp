@@ -58,6 +58,7 @@
 #include "cell/core/periodic.hpp"
 #include "cell/core/process.hpp"
 #include "cell/dds/participant.hpp"
+#include "cell/dds/task_client.hpp"
 #include "cell/dds/topics.hpp"
 #include "cell/evaluation/in_process_cell.hpp"
 #include "cell/sensing/wrench_pipeline.hpp"
@@ -189,10 +190,9 @@ class DdsProbingCell : public ProbingCell {
  public:
   DdsProbingCell(int domain, const std::string& profiles, double configured_yaw)
       : participant_(domain, "cell-calibrate", profiles),
-        statuses_(participant_, topics::kTaskStatus, qos::kStatusReader),
+        tasks_(participant_),
         wrenches_(participant_, topics::kWrench, qos::kStreamReader),
         states_(participant_, topics::kRobotState, qos::kStreamReader),
-        requests_(participant_, topics::kTaskRequest, qos::kRequestWriter),
         yaw_(configured_yaw),
         next_id_(static_cast<uint32_t>((realtime_ns() / 1000000) % 1000000000) + 1) {}
 
@@ -209,14 +209,14 @@ class DdsProbingCell : public ProbingCell {
       const int64_t now = monotonic_ns();
       if (states_.take_latest(st) > 0) last_state = st.mode() != msg::MODE_FAULT ? now : 0;
       if (wrenches_.take_latest(w) > 0) last_wrench = w.flags() == 0 ? now : 0;
-      const bool ok = requests_.matched() > 0 && last_state && now - last_state < gap_ns && last_wrench &&
+      const bool ok = tasks_.requests().matched() > 0 && last_state && now - last_state < gap_ns && last_wrench &&
                       now - last_wrench < gap_ns;
       if (!ok) steady_since = now;
       if (now - steady_since >= settle_ns) return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     const int64_t now = monotonic_ns();
-    missing = requests_.matched() == 0 ? "cell-force (nothing reads " + std::string(topics::kTaskRequest) + ")"
+    missing = tasks_.requests().matched() == 0 ? "cell-force (nothing reads " + std::string(topics::kTaskRequest) + ")"
               : !(last_state && now - last_state < gap_ns) ? "steady robot state out of fault (cell-motion)"
               : !(last_wrench && now - last_wrench < gap_ns) ? "steady unflagged wrench (cell-sensor)"
                                                              : "steady cell";
@@ -270,48 +270,22 @@ class DdsProbingCell : public ProbingCell {
   }
 
   // one task: request, follow its status to the end; on a timeout or Ctrl-C, abort it
-  Outcome run(const std::string& strategy, const std::vector<std::pair<std::string, double>>& params,
-              double timeout_s) {
-    msg::TaskRequest request;
+  Outcome run(const std::string& strategy, const cell::dds::TaskParameters& params, double timeout_s) {
     const uint32_t id = next_id_++;
-    request.task_id(id);
-    request.action(msg::TASK_START);
-    request.strategy(strategy);
-    for (const auto& [name, value] : params) {
-      msg::Parameter p;
-      p.name(name);
-      p.value(value);
-      request.parameters().push_back(p);
-    }
-    if (!requests_.write(request)) return {false, "cannot send the " + strategy + " task request"};
-    const int64_t deadline = monotonic_ns() + static_cast<int64_t>(timeout_s * 1e9);
-    msg::TaskStatus status;
-    while (true) {
-      if (stop_requested() || monotonic_ns() > deadline) {
-        msg::TaskRequest abort;
-        abort.task_id(id);
-        abort.action(msg::TASK_ABORT);
-        requests_.write(abort);
-        requests_.wait_acknowledged(std::chrono::milliseconds(500));
-        return {false, stop_requested() ? "interrupted, task aborted"
-                                        : "no end of the " + strategy + " task within " +
-                                              std::to_string(timeout_s) + " s, task aborted"};
-      }
-      statuses_.wait(std::chrono::milliseconds(5));
-      while (statuses_.take(status)) {
-        if (status.task_id() != id) continue;
-        const auto st = status.state();
-        if (st == msg::TASK_RUNNING || st == msg::TASK_IDLE) continue;
-        return {st == msg::TASK_SUCCEEDED, status.reason().to_string()};
-      }
-    }
+    if (!tasks_.start(id, strategy, params)) return {false, "cannot send the " + strategy + " task request"};
+    const auto end = tasks_.wait_end(id, std::chrono::nanoseconds(static_cast<int64_t>(timeout_s * 1e9)), {},
+                                     [] { return !stop_requested(); });
+    if (end) return {end->state() == msg::TASK_SUCCEEDED, end->reason().to_string()};
+    tasks_.abort(id);
+    return {false, stop_requested() ? "interrupted, task aborted"
+                                    : "no end of the " + strategy + " task within " + std::to_string(timeout_s) +
+                                          " s, task aborted"};
   }
 
   cell::dds::Participant participant_;
-  cell::dds::Reader<msg::TaskStatusPubSubType> statuses_;
+  cell::dds::TaskClient tasks_;
   cell::dds::Reader<msg::WrenchPubSubType> wrenches_;
   cell::dds::Reader<msg::RobotStatePubSubType> states_;
-  cell::dds::Writer<msg::TaskRequestPubSubType> requests_;
   double yaw_;
   uint32_t next_id_;
   Eigen::Vector4d last_pose_ = Eigen::Vector4d::Zero();

@@ -19,6 +19,7 @@
 #include "cell/core/periodic.hpp"
 #include "cell/core/process.hpp"
 #include "cell/dds/participant.hpp"
+#include "cell/dds/task_client.hpp"
 #include "cell/dds/topics.hpp"
 #include "cell/learning/reference_trajectory.hpp"
 #include "cell/learning/run_recording.hpp"
@@ -122,8 +123,7 @@ class LearnService {
     const bool ended = task_.state() == msg::TASK_SUCCEEDED || task_.state() == msg::TASK_FAILED ||
                        task_.state() == msg::TASK_ABORTED;
     if (ended && recorder_ && recording_task_ == id) {
-      static const char* names[] = {"idle", "running", "succeeded", "failed", "aborted", "rejected"};
-      recorder_->close(std::string(names[task_.state()]) + " " + task_.reason().to_string(), now);
+      recorder_->close(std::string(cell::dds::to_string(task_.state())) + " " + task_.reason().to_string(), now);
       log_info("task " + std::to_string(id) + " recorded: " + std::to_string(recorder_->rows()) + " rows");
       recorder_.reset();
       recording_task_ = 0;

@@ -39,6 +39,7 @@
 #include "cell/core/periodic.hpp"
 #include "cell/core/process.hpp"
 #include "cell/dds/participant.hpp"
+#include "cell/dds/task_client.hpp"
 #include "cell/dds/topics.hpp"
 #include "cellPubSubTypes.h"
 #include "cellTypeObject.h"
@@ -112,18 +113,6 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-const char* state_name(msg::TaskState s) {
-  switch (s) {
-    case msg::TASK_IDLE: return "idle";
-    case msg::TASK_RUNNING: return "running";
-    case msg::TASK_SUCCEEDED: return "succeeded";
-    case msg::TASK_FAILED: return "failed";
-    case msg::TASK_ABORTED: return "aborted";
-    case msg::TASK_REJECTED: return "rejected";
-  }
-  return "?";
-}
-
 template <class W>
 bool wait_matched(W& endpoint, std::chrono::milliseconds timeout) {
   const auto until = std::chrono::steady_clock::now() + timeout;
@@ -136,9 +125,8 @@ bool wait_matched(W& endpoint, std::chrono::milliseconds timeout) {
 
 int cmd_task(const Options& o) {
   if (o.rest.empty()) usage_error("task: no strategy given");
-  msg::TaskRequest request;
-  request.action(msg::TASK_START);
-  request.strategy(o.rest[0]);
+  const std::string strategy = o.rest[0];
+  cell::dds::TaskParameters parameters;
   std::string csv_path;
   double timeout = 120.0;
   uint32_t id = static_cast<uint32_t>((realtime_ns() / 1000000) % 2000000000) + 1;
@@ -156,15 +144,11 @@ int cmd_task(const Options& o) {
     } else if (auto eq = a.find('='); eq != std::string::npos && eq > 0) {
       if (!parse_number(a.substr(eq + 1), v)) usage_error("parameter " + a + ": value is not a finite number");
       if (eq > 63) usage_error("parameter name too long: " + a.substr(0, eq));
-      msg::Parameter p;
-      p.name(a.substr(0, eq));
-      p.value(v);
-      request.parameters().push_back(p);
+      parameters.emplace_back(a.substr(0, eq), v);
     } else {
       usage_error("task: unexpected argument '" + a + "' (parameters are NAME=VALUE)");
     }
   }
-  request.task_id(id);
 
   std::FILE* csv = nullptr;
   if (!csv_path.empty()) {
@@ -177,60 +161,32 @@ int cmd_task(const Options& o) {
   }
 
   cell::dds::Participant participant(o.domain, "cellctl", o.profiles);
-  cell::dds::Reader<msg::TaskStatusPubSubType> statuses(participant, topics::kTaskStatus, qos::kStatusReader);
+  cell::dds::TaskClient tasks(participant);
   cell::dds::Reader<msg::WrenchPubSubType> wrenches(participant, topics::kWrench, qos::kStreamReader);
   cell::dds::Reader<msg::RobotStatePubSubType> states(participant, topics::kRobotState, qos::kStreamReader);
-  cell::dds::Writer<msg::TaskRequestPubSubType> requests(participant, topics::kTaskRequest, qos::kRequestWriter);
-  if (!wait_matched(requests, std::chrono::seconds(10))) {
+  if (!tasks.wait_for_controller(std::chrono::seconds(10), [] { return !stop_requested(); })) {
     std::cerr << "cellctl: no cell-force on domain " << o.domain << " (nothing reads " << topics::kTaskRequest
               << ")" << std::endl;
     return 2;
   }
-  requests.write(request);
+  tasks.start(id, strategy, parameters);
 
-  msg::TaskStatus status;
   msg::Wrench wrench;
   msg::RobotState state;
-  bool have_state = false, started = false;
+  bool have_state = false, started = false, abort_sent = false;
   int64_t t0 = 0;
   long rows = 0;
-  const int64_t deadline = monotonic_ns() + static_cast<int64_t>(timeout * 1e9);
-  bool abort_sent = false;
-  while (true) {
+  const auto on_running = [&](const msg::TaskStatus& status) {
+    if (started || status.state() != msg::TASK_RUNNING) return;
+    started = true;
+    std::cerr << "task " << id << " (" << status.strategy().to_string() << ") running" << std::endl;
+  };
+  // between polls: abort once on Ctrl-C (and keep waiting for the end), record the samples
+  const auto between = [&]() {
     if (stop_requested() && !abort_sent) {
-      msg::TaskRequest abort;
-      abort.task_id(id);
-      abort.action(msg::TASK_ABORT);
-      requests.write(abort);
-      requests.wait_acknowledged(std::chrono::milliseconds(500));
+      tasks.abort(id);
       abort_sent = true;
       std::cerr << "cellctl: interrupted, abort sent" << std::endl;
-    }
-    if (monotonic_ns() > deadline) {
-      std::cerr << "cellctl: no end of task " << id << " within " << timeout << " s" << std::endl;
-      if (csv) std::fclose(csv);
-      return 2;
-    }
-    statuses.wait(std::chrono::milliseconds(2));
-    while (statuses.take(status)) {
-      if (status.task_id() != id) continue;
-      if (!started && status.state() == msg::TASK_RUNNING) {
-        started = true;
-        std::cerr << "task " << id << " (" << status.strategy().to_string() << ") running" << std::endl;
-      }
-      if (status.state() != msg::TASK_RUNNING && status.state() != msg::TASK_IDLE) {
-        if (csv) std::fclose(csv);
-        const auto& p = status.peak_force();
-        std::printf("task %u %s %s: %s\n", id, status.strategy().to_string().c_str(), state_name(status.state()),
-                    status.reason().to_string().c_str());
-        std::printf("elapsed %.3f s, peak |F| (%.1f, %.1f, %.1f) N, final pose (%.2f, %.2f, %.2f) mm %.2f deg\n",
-                    status.elapsed(), p[0], p[1], p[2], status.final_pose()[0] * 1e3, status.final_pose()[1] * 1e3,
-                    status.final_pose()[2] * 1e3, status.final_pose()[3] * 180 / M_PI);
-        std::fflush(stdout);
-        if (status.state() == msg::TASK_SUCCEEDED) return 0;
-        if (status.state() == msg::TASK_REJECTED) return 3;
-        return 1;
-      }
     }
     if (states.take_latest(state) > 0) have_state = true;
     while (wrenches.take(wrench)) {
@@ -244,7 +200,25 @@ int cmd_task(const Options& o) {
                    m[2], static_cast<unsigned long long>(wrench.header().seq()));
       if (++rows % 100 == 0) std::fflush(csv);  // what was written survives a kill
     }
+    return true;
+  };
+  const auto end = tasks.wait_end(id, std::chrono::nanoseconds(static_cast<int64_t>(timeout * 1e9)), on_running, between);
+  if (csv) std::fclose(csv);
+  if (!end) {
+    std::cerr << "cellctl: no end of task " << id << " within " << timeout << " s" << std::endl;
+    return 2;
   }
+  const msg::TaskStatus& status = *end;
+  const auto& p = status.peak_force();
+  std::printf("task %u %s %s: %s\n", id, status.strategy().to_string().c_str(), cell::dds::to_string(status.state()),
+              status.reason().to_string().c_str());
+  std::printf("elapsed %.3f s, peak |F| (%.1f, %.1f, %.1f) N, final pose (%.2f, %.2f, %.2f) mm %.2f deg\n",
+              status.elapsed(), p[0], p[1], p[2], status.final_pose()[0] * 1e3, status.final_pose()[1] * 1e3,
+              status.final_pose()[2] * 1e3, status.final_pose()[3] * 180 / M_PI);
+  std::fflush(stdout);
+  if (status.state() == msg::TASK_SUCCEEDED) return 0;
+  if (status.state() == msg::TASK_REJECTED) return 3;
+  return 1;
 }
 
 // Asks cell-learn for a reference trajectory learnt from the recording of a task, and waits

@@ -19,6 +19,7 @@
 
 #include "cell/core/periodic.hpp"
 #include "cell/dds/participant.hpp"
+#include "cell/dds/task_client.hpp"
 #include "cell/dds/topics.hpp"
 #include "cellPubSubTypes.h"
 
@@ -127,8 +128,7 @@ class CellClient {
  public:
   explicit CellClient(int domain)
       : participant_(domain, "cell-test"),
-        requests_(participant_, topics::kTaskRequest, qos::kRequestWriter),
-        statuses_(participant_, topics::kTaskStatus, qos::kStatusReader),
+        tasks_(participant_),
         states_(participant_, topics::kRobotState, qos::kStreamReader),
         wrenches_(participant_, topics::kWrench, qos::kStreamReader) {}
 
@@ -142,45 +142,32 @@ class CellClient {
     while (std::chrono::steady_clock::now() < until) {
       if (states_.take_latest(state_) > 0 && state_.mode() != msg::MODE_FAULT) robot = true;
       if (wrenches_.take_latest(wrench_) > 0 && wrench_.flags() == 0) sensor = true;
-      if (statuses_.take_latest(st) > 0) force = true;
-      if (robot && sensor && force && requests_.matched() > 0) return true;
+      if (tasks_.statuses().take_latest(st) > 0) force = true;
+      if (robot && sensor && force && tasks_.requests().matched() > 0) return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     not_ready_ = std::string(robot ? "" : " no robot state;") + (sensor ? "" : " no unflagged wrench;") +
-                 (force ? "" : " no task status;") + (requests_.matched() > 0 ? "" : " cell-force not matched;");
+                 (force ? "" : " no task status;") + (tasks_.requests().matched() > 0 ? "" : " cell-force not matched;");
     return false;
   }
   /// What wait_ready missed, if it failed.
   const std::string& not_ready() const { return not_ready_; }
 
   /// Sends a task request and returns its id.
-  uint32_t start_task(const std::string& strategy, const std::vector<std::pair<std::string, double>>& params) {
-    msg::TaskRequest r;
-    r.task_id(++next_id_);
-    r.action(msg::TASK_START);
-    r.strategy(strategy);
-    for (const auto& [n, v] : params) {
-      msg::Parameter p;
-      p.name(n);
-      p.value(v);
-      r.parameters().push_back(p);
-    }
-    requests_.write(r);
-    return r.task_id();
+  uint32_t start_task(const std::string& strategy, const cell::dds::TaskParameters& params) {
+    tasks_.start(++next_id_, strategy, params);
+    return next_id_;
   }
 
   /// Waits for the end of task `id`, calling `on_state` with every robot state meanwhile.
   template <class F>
   msg::TaskStatus wait_task(uint32_t id, std::chrono::seconds timeout, F&& on_state) {
-    msg::TaskStatus st;
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < until) {
+    const auto end = tasks_.wait_end(id, timeout, {}, [&] {
       while (states_.take(state_)) on_state(state_);
-      statuses_.wait(std::chrono::milliseconds(2));
-      while (statuses_.take(st)) {
-        if (st.task_id() == id && st.state() != msg::TASK_RUNNING && st.state() != msg::TASK_IDLE) return st;
-      }
-    }
+      return true;
+    });
+    if (end) return *end;
+    msg::TaskStatus st;
     st.state(msg::TASK_IDLE);
     st.reason("test: no end of task within the timeout");
     return st;
@@ -211,8 +198,7 @@ class CellClient {
 
  private:
   cell::dds::Participant participant_;
-  cell::dds::Writer<msg::TaskRequestPubSubType> requests_;
-  cell::dds::Reader<msg::TaskStatusPubSubType> statuses_;
+  cell::dds::TaskClient tasks_;
   cell::dds::Reader<msg::RobotStatePubSubType> states_;
   cell::dds::Reader<msg::WrenchPubSubType> wrenches_;
   msg::RobotState state_;

@@ -1,0 +1,56 @@
+#pragma once
+// The requesting side of cell-force's task protocol, shared by cellctl, the tools and the
+// tests: a request writer and a status reader on cell/task/*, starting a task, following
+// its status to its end, aborting it.
+
+#include <chrono>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cell/dds/participant.hpp"
+#include "cell/dds/topics.hpp"
+#include "cellPubSubTypes.h"
+
+namespace cell::dds {
+
+using TaskParameters = std::vector<std::pair<std::string, double>>;
+
+/// "idle", "running", "succeeded", "failed", "aborted", "rejected".
+const char* to_string(msg::TaskState s);
+/// True for the states a task ends in (all but idle and running).
+bool is_final(msg::TaskState s);
+/// A TASK_START request for `strategy` with named parameters (SI units).
+msg::TaskRequest task_request(uint32_t id, const std::string& strategy, const TaskParameters& parameters);
+
+class TaskClient {
+ public:
+  /// @throw DdsError
+  explicit TaskClient(Participant& p);
+
+  /// Waits until cell-force reads the requests, at most `timeout`.
+  bool wait_for_controller(std::chrono::milliseconds timeout, const std::function<bool()>& keep_waiting = {});
+  /// Sends the request. False if it could not be written.
+  bool start(uint32_t id, const std::string& strategy, const TaskParameters& parameters);
+  /// Sends an abort for task `id` and waits (at most 0.5 s) until it is acknowledged.
+  void abort(uint32_t id);
+
+  /// Waits for the end of task `id`, at most `timeout`, polling every 2 ms. `on_running` is
+  /// called with each non-final status of that task, `between` after each poll: returning
+  /// false from it gives up. Returns the final status, or nothing on a timeout or give-up.
+  std::optional<msg::TaskStatus> wait_end(uint32_t id, std::chrono::nanoseconds timeout,
+                                          const std::function<void(const msg::TaskStatus&)>& on_running = {},
+                                          const std::function<bool()>& between = {});
+
+  Writer<msg::TaskRequestPubSubType>& requests() { return requests_; }
+  Reader<msg::TaskStatusPubSubType>& statuses() { return statuses_; }
+
+ private:
+  Reader<msg::TaskStatusPubSubType> statuses_;
+  Writer<msg::TaskRequestPubSubType> requests_;
+  msg::TaskStatus status_;
+};
+
+}  // namespace cell::dds

@@ -1,0 +1,78 @@
+#include "cell/dds/task_client.hpp"
+
+#include <thread>
+
+#include "cell/core/periodic.hpp"
+
+namespace cell::dds {
+
+const char* to_string(msg::TaskState s) {
+  switch (s) {
+    case msg::TASK_IDLE: return "idle";
+    case msg::TASK_RUNNING: return "running";
+    case msg::TASK_SUCCEEDED: return "succeeded";
+    case msg::TASK_FAILED: return "failed";
+    case msg::TASK_ABORTED: return "aborted";
+    case msg::TASK_REJECTED: return "rejected";
+  }
+  return "?";
+}
+
+bool is_final(msg::TaskState s) { return s != msg::TASK_RUNNING && s != msg::TASK_IDLE; }
+
+msg::TaskRequest task_request(uint32_t id, const std::string& strategy, const TaskParameters& parameters) {
+  msg::TaskRequest r;
+  r.task_id(id);
+  r.action(msg::TASK_START);
+  r.strategy(strategy);
+  for (const auto& [name, value] : parameters) {
+    msg::Parameter p;
+    p.name(name);
+    p.value(value);
+    r.parameters().push_back(p);
+  }
+  return r;
+}
+
+TaskClient::TaskClient(Participant& p)
+    : statuses_(p, topics::kTaskStatus, qos::kStatusReader), requests_(p, topics::kTaskRequest, qos::kRequestWriter) {}
+
+bool TaskClient::wait_for_controller(std::chrono::milliseconds timeout, const std::function<bool()>& keep_waiting) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (requests_.matched() == 0) {
+    if (std::chrono::steady_clock::now() > until || (keep_waiting && !keep_waiting())) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+bool TaskClient::start(uint32_t id, const std::string& strategy, const TaskParameters& parameters) {
+  msg::TaskRequest r = task_request(id, strategy, parameters);
+  return requests_.write(r);
+}
+
+void TaskClient::abort(uint32_t id) {
+  msg::TaskRequest r;
+  r.task_id(id);
+  r.action(msg::TASK_ABORT);
+  requests_.write(r);
+  requests_.wait_acknowledged(std::chrono::milliseconds(500));
+}
+
+std::optional<msg::TaskStatus> TaskClient::wait_end(uint32_t id, std::chrono::nanoseconds timeout,
+                                                    const std::function<void(const msg::TaskStatus&)>& on_running,
+                                                    const std::function<bool()>& between) {
+  const int64_t deadline = monotonic_ns() + timeout.count();
+  while (monotonic_ns() < deadline) {
+    statuses_.wait(std::chrono::milliseconds(2));
+    while (statuses_.take(status_)) {
+      if (status_.task_id() != id) continue;
+      if (is_final(status_.state())) return status_;
+      if (on_running) on_running(status_);
+    }
+    if (between && !between()) return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+}  // namespace cell::dds
