@@ -1,4 +1,4 @@
-# Tests of the simulated cell, and the phase-1 tuning harness they share.
+# Tests of the simulated cell. The scene fixtures of the simulator's own tests:
 add_library(cell_sim_harness STATIC harness.cpp)
 target_include_directories(cell_sim_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cell_sim_harness PUBLIC cell::sim cell::kinematics PRIVATE cell::warnings)
@@ -9,15 +9,6 @@ add_executable(test_cell_sim test_cell_sim.cpp)
 target_link_libraries(test_cell_sim PRIVATE cell_sim_harness mujoco::mujoco GTest::gtest_main
                       cell::warnings)
 add_test(NAME test_cell_sim COMMAND test_cell_sim)
-
-add_executable(test_phase1_outcomes test_phase1_outcomes.cpp)
-target_link_libraries(test_phase1_outcomes PRIVATE cell_sim_harness GTest::gtest_main
-                      cell::warnings)
-add_test(NAME test_phase1_outcomes COMMAND test_phase1_outcomes)
-
-# the harness as a tool: prints outcomes per offset, peaks, speed, optional traces
-add_executable(phase1_tune phase1_tune.cpp)
-target_link_libraries(phase1_tune PRIVATE cell_sim_harness cell::warnings)
 
 # the cell in one process (cell::evaluation): Phase 1 with the real strategies and config
 add_executable(test_in_process_cell test_in_process_cell.cpp)

@@ -42,6 +42,17 @@ TaskResult insert(const std::string& strategy, double offset_mm, uint64_t seed =
   return r;
 }
 
+/// The largest Fz while the plug was still more than 1 mm above the seat: the snap-in.
+double peak_fz_before_seat(const Trace& trace) {
+  double peak = 0.0;
+  for (const auto& row : trace)
+    if (row.z > kSeatZ + 0.001) peak = std::max(peak, row.fz);
+  return peak;
+}
+
+/// Ground truth: the plug body's origin is its bottom face.
+double plug_z() { return shared_cell().sim().body_position("plug").z(); }
+
 }  // namespace
 
 TEST(InProcessCell, LoadsTheServicesConfiguration) {
@@ -71,10 +82,16 @@ TEST(InProcessCell, RejectsAnUnknownStrategyOrParameter) {
 }
 
 TEST(InProcessCell, GuardedMoveFrom1mmSeatsThePlug) {
-  const TaskResult r = insert("guarded", 1.0);
+  Trace trace;
+  const TaskResult r = insert("guarded", 1.0, kSeed, &trace);
   EXPECT_TRUE(r.succeeded()) << r.reason;
   EXPECT_NEAR(r.final_pose(2), kSeatZ, 0.0015);
+  EXPECT_NEAR(plug_z(), kSeatZ, 0.001);
   EXPECT_EQ(r.final_command, control::CommandKind::stop);
+  // the snap-in force of the paper (~80 N)
+  EXPECT_GT(peak_fz_before_seat(trace), 60.0);
+  EXPECT_LT(peak_fz_before_seat(trace), 100.0);
+  EXPECT_LT(r.time, 20.0);
 }
 
 TEST(InProcessCell, GuardedMoveFrom4mmJams) {
@@ -82,13 +99,26 @@ TEST(InProcessCell, GuardedMoveFrom4mmJams) {
   EXPECT_EQ(r.state, TaskState::failed) << r.reason;
   EXPECT_NE(r.reason.find("jammed"), std::string::npos) << r.reason;
   EXPECT_GT(r.final_pose(2), kSeatZ + 0.0015);
+  EXPECT_GT(plug_z(), kSeatZ + 0.001);
   EXPECT_EQ(r.final_command, control::CommandKind::stop);
+  // stopped on force (the guard), not by a timeout
+  EXPECT_GE(r.peak_force(2), 100.0);
+  EXPECT_LT(r.time, 20.0);
 }
 
 TEST(InProcessCell, ActiveComplianceFrom3mmSeatsThePlug) {
   const TaskResult r = insert("active-compliance", 3.0);
   EXPECT_TRUE(r.succeeded()) << r.reason;
   EXPECT_NEAR(r.final_pose(2), kSeatZ, 0.0015);
+  EXPECT_NEAR(plug_z(), kSeatZ, 0.001);
+  EXPECT_LT(r.time, 20.0);
+}
+
+TEST(InProcessCell, ActiveComplianceFrom4mmSeatsThePlug) {
+  const TaskResult r = insert("active-compliance", 4.0);
+  EXPECT_TRUE(r.succeeded()) << r.reason;
+  EXPECT_NEAR(plug_z(), kSeatZ, 0.001);
+  EXPECT_LT(r.time, 20.0);
 }
 
 TEST(InProcessCell, SameSeedSameRunBitForBit) {
