@@ -2,7 +2,8 @@ add_library(cell_core
   src/config.cpp
   src/log.cpp
   src/periodic.cpp
-  src/process.cpp)
+  src/process.cpp
+  src/child_process.cpp)
 target_include_directories(cell_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cell_core PUBLIC yaml-cpp Threads::Threads PRIVATE cell::warnings PkgConfig::SYSTEMD)
 target_compile_features(cell_core PUBLIC cxx_std_17)

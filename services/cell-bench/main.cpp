@@ -57,6 +57,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "cell/core/child_process.hpp"
 #include "cell/core/periodic.hpp"
 #include "cell/core/process.hpp"
 #include "cell/dds/participant.hpp"
@@ -156,103 +157,6 @@ void add_stats(Figures& f, const std::string& key, const Stats& s) {
 
 // =======================================================================================
 // processes
-
-/// A child process started by fork + exec, its output appended to a log file. Stopped by
-/// SIGTERM (then SIGKILL after `grace`) when stopped or destroyed.
-class Child {
- public:
-  Child() = default;
-  Child(const std::string& name, const std::vector<std::string>& argv, const std::vector<std::string>& env_set,
-        const std::string& log)
-      : name_(name) {
-    // everything exec needs is built before fork: only async-signal-safe calls after it
-    std::vector<std::string> env;
-    for (char** e = environ; *e; ++e) {
-      std::string v = *e;
-      bool overridden = false;
-      for (const auto& s : env_set)
-        if (v.compare(0, s.find('=') + 1, s, 0, s.find('=') + 1) == 0) overridden = true;
-      if (!overridden) env.push_back(v);
-    }
-    env.insert(env.end(), env_set.begin(), env_set.end());
-    std::vector<char*> envp, args;
-    for (auto& v : env) envp.push_back(v.data());
-    envp.push_back(nullptr);
-    std::vector<std::string> a = argv;
-    for (auto& v : a) args.push_back(v.data());
-    args.push_back(nullptr);
-    const pid_t parent = getpid();
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-    if (fd < 0) throw std::runtime_error("cannot write " + log + ": " + std::strerror(errno));
-    pid_ = fork();
-    if (pid_ < 0) {
-      close(fd);
-      throw std::runtime_error("fork failed: " + std::string(std::strerror(errno)));
-    }
-    if (pid_ == 0) {
-      prctl(PR_SET_PDEATHSIG, SIGTERM);
-      if (getppid() != parent) _exit(127);
-      dup2(fd, 1);
-      dup2(fd, 2);
-      execve(args[0], args.data(), envp.data());
-      _exit(127);
-    }
-    close(fd);
-  }
-  ~Child() { stop(); }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-  Child(Child&& o) noexcept : name_(std::move(o.name_)), pid_(o.pid_), status_(o.status_) { o.pid_ = -1; }
-
-  pid_t pid() const { return pid_; }
-  const std::string& name() const { return name_; }
-  bool running() {
-    if (pid_ <= 0) return false;
-    int st = 0;
-    const pid_t r = waitpid(pid_, &st, WNOHANG);
-    if (r == 0) return true;
-    status_ = st;
-    pid_ = -1;
-    return false;
-  }
-  void signal(int sig) {
-    if (pid_ > 0) kill(pid_, sig);
-  }
-  /// Sends `sig`, waits up to `grace`, then SIGKILL. Returns the wait status.
-  int stop(int sig = SIGTERM, std::chrono::milliseconds grace = std::chrono::seconds(5)) {
-    if (pid_ <= 0) return status_;
-    kill(pid_, sig);
-    const auto until = std::chrono::steady_clock::now() + grace;
-    int st = 0;
-    while (waitpid(pid_, &st, WNOHANG) == 0) {
-      if (std::chrono::steady_clock::now() > until) {
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &st, 0);
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    pid_ = -1;
-    status_ = st;
-    return st;
-  }
-  /// Waits for the process to end by itself. Returns the wait status.
-  int wait() {
-    if (pid_ <= 0) return status_;
-    int st = 0;
-    while (waitpid(pid_, &st, 0) < 0 && errno == EINTR) {
-      if (stop_requested()) kill(pid_, SIGINT);
-    }
-    pid_ = -1;
-    status_ = st;
-    return st;
-  }
-
- private:
-  std::string name_;
-  pid_t pid_ = -1;
-  int status_ = 0;
-};
 
 /// utime + stime of `pid` [s], NaN if it cannot be read.
 double cpu_seconds(pid_t pid) {
@@ -454,7 +358,7 @@ PingPong ping_pong(cell::dds::Participant& p, const std::string& exe, const std:
   PingPong r;
   cell::dds::Writer<msg::WrenchPubSubType> pings(p, kPingTopic, qos::kStreamWriter);
   cell::dds::Reader<msg::MotionCommandPubSubType> pongs(p, kPongTopic, qos::kCommandReader);
-  Child peer("pingpong-peer",
+  cell::ChildProcess peer("pingpong-peer",
              {exe, "--pingpong-peer", "--domain", std::to_string(p.domain()), "--profiles", profiles}, {}, log);
   msg::Wrench ping;
   msg::MotionCommand pong;
@@ -664,11 +568,11 @@ int run_transport(const TransportOptions& o) {
                                                       &joint_rec);
   cell::dds::TaskClient task_client(participant);
 
-  std::vector<std::unique_ptr<Child>> services;
+  std::vector<std::unique_ptr<cell::ChildProcess>> services;
   const std::vector<std::string> names = {"cell-sim", "cell-sensor", "cell-motion", "cell-force"};
   for (const auto& n : names) {
     std::cerr << "cell-bench [" << o.name << "] starting " << n << std::endl;
-    services.push_back(std::make_unique<Child>(
+    services.push_back(std::make_unique<cell::ChildProcess>(
         n, std::vector<std::string>{o.services_dir + "/" + n, "--profiles", o.profiles},
         std::vector<std::string>{"CELL_DOMAIN=" + std::to_string(domain), "CELL_CONFIG=" + o.config,
                                  "FASTDDS_DEFAULT_PROFILES_FILE=" + o.profiles},
@@ -705,9 +609,9 @@ int run_transport(const TransportOptions& o) {
   }
 
   // the window: tasks until enough applied commands answered a wrench
-  std::unique_ptr<Child> loaded;
+  std::unique_ptr<cell::ChildProcess> loaded;
   if (o.loaded_cyclictest && !o.cyclictest.empty())
-    loaded = std::make_unique<Child>("cyclictest", cyclictest_args(o.cyclictest, 100000000),
+    loaded = std::make_unique<cell::ChildProcess>("cyclictest", cyclictest_args(o.cyclictest, 100000000),
                                      std::vector<std::string>{}, dir + "/cyclictest-loaded.log");
   std::map<std::string, double> cpu0;
   for (auto& s : services) cpu0[s->name()] = cpu_seconds(s->pid());
@@ -1154,7 +1058,7 @@ int main(int argc, char** argv) {
     std::cerr << "cell-bench: cyclictest, " << cyclictest_loops << " wake-ups at 1 kHz" << std::endl;
     const std::string log = base.out_dir + "/cyclictest-idle.log";
     fs::remove(log, ec);
-    Child c("cyclictest", cyclictest_args(base.cyclictest, cyclictest_loops), {}, log);
+    cell::ChildProcess c("cyclictest", cyclictest_args(base.cyclictest, cyclictest_loops), {}, log);
     c.wait();
     if (stop_requested()) return 1;
     idle = parse_cyclictest(log);
@@ -1235,7 +1139,7 @@ int main(int argc, char** argv) {
   if (!png.empty()) {
     std::vector<std::string> args = {"/usr/bin/python3", plotter, png};
     for (const auto& t : done) args.push_back(t + "=" + base.out_dir + "/" + t + "_latency.csv");
-    Child plot("plot", args, {}, base.out_dir + "/plot.log");
+    cell::ChildProcess plot("plot", args, {}, base.out_dir + "/plot.log");
     const int st = plot.wait();
     if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0)) {
       std::cerr << "cell-bench: the plot failed (see " << base.out_dir << "/plot.log)" << std::endl;

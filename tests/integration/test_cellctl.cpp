@@ -14,6 +14,7 @@
 #include "cellctl_probe.h"
 #include "cellctl_probePubSubTypes.h"
 #include "cellctl_probeTypeObject.h"
+#include "cell/core/child_process.hpp"
 #include "support/cell_processes.hpp"
 
 using namespace cell;
@@ -49,35 +50,25 @@ CtlResult cellctl(int domain, const std::string& args) {
   return r;
 }
 
-/// cellctl in the background; returns its pid.
-pid_t spawn_cellctl(int domain, const std::vector<std::string>& args, const std::string& log) {
-  std::vector<std::string> argv_s = {kCellctl, "--domain", std::to_string(domain)};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, kCellctl.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
+/// cellctl in the background.
+std::unique_ptr<cell::ChildProcess> spawn_cellctl(int domain, const std::vector<std::string>& args,
+                                                  const std::string& log) {
+  std::vector<std::string> argv = {kCellctl, "--domain", std::to_string(domain)};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return std::make_unique<cell::ChildProcess>("cellctl", argv, std::vector<std::string>{}, log);
 }
 
-int wait_exit(pid_t pid, std::chrono::seconds timeout) {
+/// Its exit code once it ended by itself within `timeout`; -1 (and killed) otherwise.
+int wait_exit(cell::ChildProcess& child, std::chrono::seconds timeout) {
   const auto until = std::chrono::steady_clock::now() + timeout;
-  int status = 0;
-  while (waitpid(pid, &status, WNOHANG) == 0) {
+  while (child.running()) {
     if (std::chrono::steady_clock::now() > until) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
+      child.stop(SIGKILL);
       return -1;
     }
     std::this_thread::sleep_for(20ms);
   }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return WIFEXITED(child.status()) ? WEXITSTATUS(child.status()) : -1;
 }
 
 /// The blobs of a recording's samples of `topic`, in order.
@@ -223,20 +214,18 @@ TEST_F(CellctlTest, EchoDecodesATypeCellctlWasNeverBuiltWith) {
   s.counts({3, 1, 4, 1, 5});
   s.ok(true);
 
-  const pid_t echo = spawn_cellctl(domain_, {"echo", "test/probe", "--count", "1", "--wire-types-only"}, log_dir() + "/echo.log");
-  ASSERT_GT(echo, 0);
+  const auto echo = spawn_cellctl(domain_, {"echo", "test/probe", "--count", "1", "--wire-types-only"}, log_dir() + "/echo.log");
   int code = -1;
   const auto until = std::chrono::steady_clock::now() + 30s;
   while (std::chrono::steady_clock::now() < until) {
     w->write(&s);
-    int status = 0;
-    if (waitpid(echo, &status, WNOHANG) == echo) {
-      code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (!echo->running()) {
+      code = WIFEXITED(echo->status()) ? WEXITSTATUS(echo->status()) : -1;
       break;
     }
     std::this_thread::sleep_for(50ms);
   }
-  if (code == -1) wait_exit(echo, 1s);
+  if (code == -1) wait_exit(*echo, 1s);
   p->delete_contained_entities();
   factory->delete_participant(p);
 
@@ -263,9 +252,8 @@ TEST_F(CellctlTest, RecordingPlayedBackIsByteIdentical) {
   {
     cell::dds::Participant participant(domain_, "test-publisher");
     cell::dds::Writer<msg::WrenchPubSubType> writer(participant, topics::kWrench, qos::kStatusWriter);
-    const pid_t rec = spawn_cellctl(domain_, {"record", first, "--topics", topics::kWrench, "--wait", "20"},
+    const auto rec = spawn_cellctl(domain_, {"record", first, "--topics", topics::kWrench, "--wait", "20"},
                                     log_dir() + "/record1.log");
-    ASSERT_GT(rec, 0);
     // the recorder mirrors the writer's reliable QoS: wait for it, then everything arrives
     const auto until = std::chrono::steady_clock::now() + 20s;
     while (writer.matched() == 0 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
@@ -283,8 +271,8 @@ TEST_F(CellctlTest, RecordingPlayedBackIsByteIdentical) {
       std::this_thread::sleep_for(2ms);
     }
     ASSERT_TRUE(writer.wait_acknowledged(5000ms));
-    kill(rec, SIGTERM);
-    ASSERT_EQ(wait_exit(rec, 10s), 0);
+    rec->signal(SIGTERM);
+    ASSERT_EQ(wait_exit(*rec, 10s), 0);
   }
   const auto recorded = blobs(first, topics::kWrench);
   ASSERT_EQ(recorded.size(), sent.size());
@@ -293,14 +281,13 @@ TEST_F(CellctlTest, RecordingPlayedBackIsByteIdentical) {
   EXPECT_GT(std::stoi(sql(first, "SELECT length(type_object) FROM topics")), 0);
 
   // play into a second recorder
-  const pid_t rec2 = spawn_cellctl(domain_, {"record", second, "--topics", topics::kWrench, "--wait", "30"},
+  const auto rec2 = spawn_cellctl(domain_, {"record", second, "--topics", topics::kWrench, "--wait", "30"},
                                    log_dir() + "/record2.log");
-  ASSERT_GT(rec2, 0);
   const CtlResult play = cellctl(domain_, "play " + first + " --wait 20 --rate 2");
   EXPECT_EQ(play.code, 0) << play.out;
   std::this_thread::sleep_for(500ms);
-  kill(rec2, SIGTERM);
-  ASSERT_EQ(wait_exit(rec2, 10s), 0);
+  rec2->signal(SIGTERM);
+  ASSERT_EQ(wait_exit(*rec2, 10s), 0);
   const auto replayed = blobs(second, topics::kWrench);
   ASSERT_EQ(replayed.size(), sent.size()) << play.out;
   for (size_t i = 0; i < sent.size(); ++i) ASSERT_EQ(replayed[i], sent[i]) << "sample " << i;
@@ -309,14 +296,10 @@ TEST_F(CellctlTest, RecordingPlayedBackIsByteIdentical) {
 TEST_F(CellctlTest, KilledRecorderLeavesAReadableDatabase) {
   start_cell();
   const std::string file = log_dir() + "/killed.sqlite";
-  const pid_t rec = spawn_cellctl(domain_, {"record", file, "--topics", "cell/sensor/wrench,cell/sim/ft_raw"},
-                                  log_dir() + "/record.log");
-  ASSERT_GT(rec, 0);
+  const auto rec = spawn_cellctl(domain_, {"record", file, "--topics", "cell/sensor/wrench,cell/sim/ft_raw"},
+                                 log_dir() + "/record.log");
   std::this_thread::sleep_for(3s);
-  kill(rec, SIGKILL);
-  int status = 0;
-  waitpid(rec, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status));
+  ASSERT_TRUE(WIFSIGNALED(rec->stop(SIGKILL)));
   // the sqlite3 shell, as a user would (it also replays the WAL)
   FILE* p = popen(("sqlite3 " + file + " 'PRAGMA integrity_check; SELECT count(*) FROM samples;' 2>&1").c_str(), "r");
   ASSERT_NE(p, nullptr);

@@ -3,13 +3,11 @@
 // the test's process id), talks to them over DDS, and stops every process it started.
 
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
-#include <fcntl.h>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -17,13 +15,13 @@
 #include <thread>
 #include <vector>
 
+#include "cell/core/child_process.hpp"
 #include "cell/core/periodic.hpp"
 #include "cell/dds/participant.hpp"
 #include "cell/dds/task_client.hpp"
 #include "cell/dds/topics.hpp"
 #include "cellPubSubTypes.h"
 
-extern char** environ;
 
 namespace cell::test {
 
@@ -45,30 +43,9 @@ class CellProcesses {
   int domain() const { return domain_; }
 
   void start(const std::string& name) {
-    const std::string exe = services_dir_ + "/" + name;
-    const std::string log = log_dir_ + "/" + name + ".log";
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    posix_spawn_file_actions_adddup2(&fa, 1, 2);
-    std::vector<std::string> env_store;
-    for (char** e = environ; *e; ++e) {
-      std::string v = *e;
-      if (v.rfind("CELL_DOMAIN=", 0) == 0 || v.rfind("CELL_CONFIG=", 0) == 0) continue;
-      env_store.push_back(v);
-    }
-    env_store.push_back("CELL_DOMAIN=" + std::to_string(domain_));
-    env_store.push_back("CELL_CONFIG=" + config_);
-    std::vector<char*> envp;
-    for (auto& v : env_store) envp.push_back(v.data());
-    envp.push_back(nullptr);
-    std::string arg0 = exe;
-    char* argv[] = {arg0.data(), nullptr};
-    pid_t pid = 0;
-    const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv, envp.data());
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) throw std::runtime_error("cannot start " + exe);
-    pids_[name] = pid;
+    children_[name] = std::make_unique<ChildProcess>(
+        name, std::vector<std::string>{services_dir_ + "/" + name},
+        std::vector<std::string>{"CELL_DOMAIN=" + std::to_string(domain_), "CELL_CONFIG=" + config_}, log_of(name));
   }
 
   void start_all(const std::vector<std::string>& names) {
@@ -77,41 +54,29 @@ class CellProcesses {
 
   /// Sends `sig` and waits for the process. Returns its wait status.
   int signal_and_wait(const std::string& name, int sig) {
-    auto it = pids_.find(name);
-    if (it == pids_.end()) return -1;
-    kill(it->second, sig);
-    int status = 0;
-    waitpid(it->second, &status, 0);
-    pids_.erase(it);
+    auto it = children_.find(name);
+    if (it == children_.end()) return -1;
+    const int status = it->second->stop(sig, std::chrono::seconds(30));
+    children_.erase(it);
     return status;
   }
 
   /// True if the process is still running.
   bool running(const std::string& name) {
-    auto it = pids_.find(name);
-    if (it == pids_.end()) return false;
-    int status = 0;
-    return waitpid(it->second, &status, WNOHANG) == 0;
+    auto it = children_.find(name);
+    return it != children_.end() && it->second->running();
   }
 
   /// SIGTERM everything, SIGKILL what is still there after 5 s.
   std::map<std::string, int> stop_all() {
     std::map<std::string, int> codes;
-    for (auto& [name, pid] : pids_) kill(pid, SIGTERM);
+    for (auto& [name, child] : children_) child->signal(SIGTERM);
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-    for (auto& [name, pid] : pids_) {
-      int status = 0;
-      while (waitpid(pid, &status, WNOHANG) == 0) {
-        if (std::chrono::steady_clock::now() > until) {
-          kill(pid, SIGKILL);
-          waitpid(pid, &status, 0);
-          break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      }
-      codes[name] = status;
+    for (auto& [name, child] : children_) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+      codes[name] = child->stop(SIGTERM, std::max(left, std::chrono::milliseconds(0)));
     }
-    pids_.clear();
+    children_.clear();
     return codes;
   }
 
@@ -120,7 +85,7 @@ class CellProcesses {
  private:
   std::string services_dir_, config_, log_dir_;
   int domain_;
-  std::map<std::string, pid_t> pids_;
+  std::map<std::string, std::unique_ptr<ChildProcess>> children_;
 };
 
 /// An operator's view of the cell over DDS: task requests and status, robot state, wrench.
