@@ -3,7 +3,10 @@
 // limits, command timeout) and sends joint set-points through the configured arm driver.
 // Publishes cell/robot/state every cycle.
 
+#include <array>
+#include <condition_variable>
 #include <cstdio>
+#include <mutex>
 #include <exception>
 
 #include "cell/core/config.hpp"
@@ -53,6 +56,48 @@ motion::ServoCommand from_msg(const msg::MotionCommand& c) {
   return s;
 }
 
+// Fast DDS's thread hands the commands over to the servo loop here, so that the loop never
+// waits inside the middleware: seen with Debian's Fast DDS 2.9.1, a reader's wait blocked for
+// a second while a killed command writer was being removed — a second without servo cycles.
+// A fixed ring (no allocation); when full, the oldest command is dropped (the newest wins).
+class CommandMailbox : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    eprosima::fastdds::dds::SampleInfo info;
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (reader->take_next_sample(&incoming_, &info) == cell::dds::kOk) {
+      if (!info.valid_data) continue;
+      ring_[(head_ + size_) % kCapacity] = incoming_;
+      if (size_ < kCapacity) ++size_;
+      else head_ = (head_ + 1) % kCapacity;
+    }
+    lock.unlock();
+    ready_.notify_one();
+  }
+  /// Waits until a command is there or until `deadline_ns` (CLOCK_MONOTONIC).
+  void wait_until(int64_t deadline_ns) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const auto deadline = std::chrono::steady_clock::time_point(std::chrono::nanoseconds(deadline_ns));
+    ready_.wait_until(lock, deadline, [this] { return size_ > 0; });
+  }
+  bool pop(msg::MotionCommand& out) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (size_ == 0) return false;
+    out = ring_[head_];
+    head_ = (head_ + 1) % kCapacity;
+    --size_;
+    return true;
+  }
+
+ private:
+  static constexpr size_t kCapacity = 8;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::array<msg::MotionCommand, kCapacity> ring_;
+  msg::MotionCommand incoming_;
+  size_t head_ = 0, size_ = 0;
+};
+
 int run(const ServiceArgs& args) {
   ConfigNode root = ConfigNode::load_file(args.config_path);
   ConfigNode robot = root.section("robot");
@@ -68,7 +113,9 @@ int run(const ServiceArgs& args) {
   auto arm = drivers::make_arm(section, ctx);
   section.finish();
 
-  cell::dds::Reader<msg::MotionCommandPubSubType> commands(participant, topics::kRobotCommand, qos::kCommandReader);
+  CommandMailbox mailbox;
+  cell::dds::Reader<msg::MotionCommandPubSubType> commands(participant, topics::kRobotCommand, qos::kCommandReader,
+                                                           &mailbox);
   cell::dds::Writer<msg::RobotStatePubSubType> state_writer(participant, topics::kRobotState, qos::kStreamWriter);
 
   motion::Servo servo(kinematics, servo_config);
@@ -91,11 +138,11 @@ int run(const ServiceArgs& args) {
 
   while (!stop_requested()) {
     const int64_t wait_ns = next_cycle_ns - monotonic_ns();
-    if (wait_ns > 0) commands.wait(std::chrono::nanoseconds(wait_ns));
+    if (wait_ns > 0) mailbox.wait_until(next_cycle_ns);
     notify_watchdog();
     const int64_t now = monotonic_ns();
     if (arm->read_state(arm_state)) servo.on_joint_state(arm_state.q, arm_state.qd, now);
-    while (commands.take(command)) servo.on_command(from_msg(command), now);
+    while (mailbox.pop(command)) servo.on_command(from_msg(command), now);
     const motion::SetPoint sp = servo.cycle(now);
     if (sp.valid) arm->write_setpoint(sp.q, sp.qd);
 
