@@ -36,11 +36,12 @@ robot:                               # 800 mm-reach SCARA (datasheet-class value
 motion:
   driver: sim
   rate_hz: 1000
-  command_timeout: 0.05              # [s] no command for this long: the robot stops (50 ms: a
-                                     # process on a shared 2-core VM can be descheduled for 20+ ms;
-                                     # on a real-time kernel use 10 to 20 ms)
-  state_timeout: 0.1                 # [s] no joint state for this long: fault (the simulator, a
-                                     # process on a shared VM, can be late by tens of ms; a real arm: less)
+  # The deadlines of this simulated cell are loose because its world stops with the
+  # machine: a shared 2-core VM can deschedule every process at once for tens of ms
+  # (70 ms seen by cell-bench) and a deadline missed then stops a task for nothing. On a
+  # real arm with a real-time kernel use 10 to 20 ms for the command, a few ms for the state.
+  command_timeout: 0.15              # [s] no command for this long: the robot stops
+  state_timeout: 0.25                # [s] no joint state for this long: fault
   max_linear_speed: 0.25             # [m/s]
   max_angular_speed: 3.0             # [rad/s]
   pose_linear_speed: 0.05
@@ -53,9 +54,10 @@ motion:
     z: [0.03, 0.25]                  # [m] TCP height: never below 10 mm under the seat (z = 0.04)
 
 force:
-  wrench_timeout: 0.1                # [s] no fresh wrench for this long: the task fails, robot stopped
-                                     # (meanwhile, from 3 ms on, the robot is held still)
-  state_timeout: 0.1                 # [s] no robot state for this long: the task fails
+  wrench_timeout: 0.25               # [s] no fresh wrench for this long: the task fails, robot stopped
+                                     # (meanwhile, from 3 ms on, the robot is held still; see
+                                     # motion: for why a simulated cell's deadlines are loose)
+  state_timeout: 0.25                # [s] no robot state for this long: the task fails
   limits:
     force: 200                       # [N] any |F| above aborts the task
     torque: 20                       # [N*m]

@@ -160,11 +160,15 @@ class ForceService {
   // somewhere upstream) should not end the task: hold still, and fail only once the wrench
   // is older than the deadline.
   void wait_for_wrench(int64_t now) {
-    if (!wrench_fresh(now))
-      return finish(msg::TASK_FAILED, "no fresh wrench from cell-sensor within the deadline (" +
-                                          (incoming_.flags() ? "samples flagged " + flags_text(incoming_.flags())
-                                                             : std::string("no samples")) +
-                                          "); robot stopped");
+    if (!wrench_fresh(now)) {
+      const long age_ms = long((now - wrench_rx_ns_) / 1000000);
+      return finish(msg::TASK_FAILED,
+                    "no fresh wrench from cell-sensor for " + std::to_string(age_ms) + " ms (deadline " +
+                        std::to_string(long(config_.wrench_timeout * 1e3)) + " ms; " +
+                        (incoming_.flags() ? "samples flagged " + flags_text(incoming_.flags())
+                                           : "no sample after seq " + std::to_string(wrench_.header().seq())) +
+                        "); robot stopped");
+    }
     if (now - command_ns_ > kHoldAfterNs) send(control::Command::velocity(Eigen::Vector4d::Zero()));
   }
   static constexpr int64_t kHoldAfterNs = 3000000;  // 3 ms without a wrench: hold

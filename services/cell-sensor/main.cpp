@@ -51,7 +51,7 @@ int run(const ServiceArgs& args) {
   drivers::RawSample raw;
   uint64_t seq = 0;
   bool stale = false, saturated_reported = false, was_tared = false;
-  LogThrottle invalid_log(std::chrono::seconds(1));
+  LogThrottle invalid_log(std::chrono::seconds(1)), write_failure_log(std::chrono::seconds(1));
   const auto timeout = std::chrono::nanoseconds(static_cast<int64_t>(stale_timeout * 1e9));
 
   while (!stop_requested()) {
@@ -100,7 +100,9 @@ int run(const ServiceArgs& args) {
     }
     out.header().seq(++seq);
     out.flags(flags);
-    wrench_writer.write(out);
+    if (!wrench_writer.write(out) && write_failure_log.allow())
+      log_warn("writing cell/sensor/wrench failed (" + std::to_string(write_failure_log.suppressed()) +
+               " more failures not logged)");
   }
   notify_stopping();
   log_info("stopping");

@@ -5,7 +5,6 @@
 // Like a real arm controller it holds its last set-point when no new one arrives.
 
 #include <exception>
-#include <filesystem>
 
 #include "cell/core/config.hpp"
 #include "cell/core/log.hpp"
@@ -28,10 +27,9 @@ const char* kUsage =
 int run(const ServiceArgs& args) {
   ConfigNode root = ConfigNode::load_file(args.config_path);
   ConfigNode section = root.section("sim");
-  const std::string base_dir = std::filesystem::path(args.config_path).parent_path().string();
   // before the participant, so that the DDS threads inherit the scheduling and affinity
   apply_realtime_or_throw(realtime_options_from_config(section));
-  const sim::SimConfig config = sim::sim_config_from_config(section, base_dir);
+  const sim::SimConfig config = sim::sim_config_from_config(section);
 
   auto model = std::make_shared<const sim::SceneModel>(config.scene_path);
   sim::CellSim cell(model, config);

@@ -65,13 +65,13 @@ TEST(ServiceConfig, SensorRejectsAnUnknownDriver) {
 }
 
 TEST(ServiceConfig, MotionRejectsAMisspeltKey) {
-  const RunResult r = run_with_edit("cell-motion", "command_timeout: 0.05", "command_timout: 0.05");
+  const RunResult r = run_with_edit("cell-motion", "command_timeout: 0.15", "command_timout: 0.15");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("motion.command_timeout"), std::string::npos) << r.output;  // the missing one
 }
 
 TEST(ServiceConfig, MotionRejectsATimeoutShorterThanTwoPeriods) {
-  const RunResult r = run_with_edit("cell-motion", "command_timeout: 0.05", "command_timeout: 0.001");
+  const RunResult r = run_with_edit("cell-motion", "command_timeout: 0.15", "command_timeout: 0.001");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("motion.command_timeout"), std::string::npos) << r.output;
 }

@@ -41,7 +41,7 @@ std::string read(const std::string& path) {
   return s.str();
 }
 
-// a copy of the deploy directory's config and scene in a private temporary directory
+// a copy of the deploy directory's config (with its base) and scene in a private temporary directory
 struct TempDeploy {
   fs::path dir;
   std::string config;
@@ -50,6 +50,7 @@ struct TempDeploy {
     fs::create_directories(dir / "config");
     fs::create_directories(dir / "scenes");
     fs::copy_file(config_path(), dir / "config" / "cell-sim-ruler.yaml");
+    fs::copy_file(std::string(CELL_CONFIG_DIR) + "/cell-sim.yaml", dir / "config" / "cell-sim.yaml");
     fs::copy_file(std::string(CELL_CONFIG_DIR) + "/../scenes/ruler.xml", dir / "scenes" / "ruler.xml");
     config = (dir / "config" / "cell-sim-ruler.yaml").string();
   }

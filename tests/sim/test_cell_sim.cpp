@@ -211,26 +211,26 @@ TEST(SimConfig, ReadsAndValidates) {
   const ConfigNode ok = ConfigNode::parse(
       "scene: phase1.xml\ntick_period: 0.001\ntimestep: 0.00025\nsensor_yaw_deg: 30\n"
       "force_noise: 0.1\ntorque_noise: 0.01\noffset: [1, 2, 3, 0.1, 0.2, 0.3]\nseed: 7\n"
-      "initial_joints: [0, 1, 0.2, 0]\n", "sim.yaml");
-  const SimConfig c = sim_config_from_config(ok, "/scenes");
+      "initial_joints: [0, 1, 0.2, 0]\n", "/scenes/sim.yaml");
+  const SimConfig c = sim_config_from_config(ok);
   EXPECT_EQ(c.scene_path, "/scenes/phase1.xml");
   EXPECT_NEAR(c.sensor_yaw, M_PI / 6.0, 1e-12);
   EXPECT_EQ(c.seed, 7u);
   EXPECT_DOUBLE_EQ(c.offset[5], 0.3);
   EXPECT_DOUBLE_EQ(c.initial_joints(1), 1.0);
   EXPECT_THROW(sim_config_from_config(ConfigNode::parse(
-                   "scene: a.xml\ntick_period: 0.001\ntimestep: 0.0003\n", "s.yaml"), ""),
+                   "scene: a.xml\ntick_period: 0.001\ntimestep: 0.0003\n", "s.yaml")),
                ConfigError);
-  EXPECT_THROW(sim_config_from_config(ConfigNode::parse("scene: a.xml\nsed: 3\n", "s.yaml"), ""),
+  EXPECT_THROW(sim_config_from_config(ConfigNode::parse("scene: a.xml\nsed: 3\n", "s.yaml")),
                ConfigError);
   EXPECT_THROW(sim_config_from_config(ConfigNode::parse(
-                   "scene: a.xml\nforce_noise: -1\n", "s.yaml"), ""), ConfigError);
+                   "scene: a.xml\nforce_noise: -1\n", "s.yaml")), ConfigError);
 }
 
 TEST(SimConfig, ReadsTheDeployedCellSimConfiguration) {
   const std::string dir = std::string(CELL_SCENE_DIR) + "/../config";
   const ConfigNode root = ConfigNode::load_file(dir + "/cell-sim.yaml");
-  const SimConfig c = sim_config_from_config(root.section("sim"), dir);
+  const SimConfig c = sim_config_from_config(root.section("sim"));
   auto scene = std::make_shared<const SceneModel>(c.scene_path);
   CellSim sim(scene, c);
   sim.tick();

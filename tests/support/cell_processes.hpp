@@ -9,11 +9,15 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "cell/core/child_process.hpp"
 #include "cell/core/periodic.hpp"
@@ -24,6 +28,38 @@
 
 
 namespace cell::test {
+
+#ifdef CELL_TEST_LOG_DIR
+/// When a test fails, prints the end of each service log it wrote (CELL_TEST_LOG_DIR/
+/// Suite.Name/*.log), so that a CI run shows what the processes saw, not only the assertion.
+class PrintServiceLogsOnFailure : public ::testing::EmptyTestEventListener {
+ public:
+  void OnTestEnd(const ::testing::TestInfo& info) override {
+    if (!info.result()->Failed()) return;
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::path(CELL_TEST_LOG_DIR) / (std::string(info.test_suite_name()) + "." + info.name());
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) return;
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+      if (entry.path().extension() != ".log") continue;
+      std::ifstream in(entry.path());
+      std::vector<std::string> lines;
+      for (std::string line; std::getline(in, line);) lines.push_back(line);
+      const size_t first = lines.size() > kTail ? lines.size() - kTail : 0;
+      std::cout << "---- last " << lines.size() - first << " lines of " << entry.path().string() << "\n";
+      for (size_t i = first; i < lines.size(); ++i) std::cout << lines[i] << "\n";
+    }
+    std::cout.flush();
+  }
+
+ private:
+  static constexpr size_t kTail = 40;
+};
+inline const bool kPrintServiceLogsOnFailure = [] {
+  ::testing::UnitTest::GetInstance()->listeners().Append(new PrintServiceLogsOnFailure);
+  return true;
+}();
+#endif
 
 /// A private domain: distinct per test process and per call within it.
 inline int private_domain() {

@@ -32,6 +32,8 @@ ForceConfig force_config_from_config(const ConfigNode& s) {
           allowed += (allowed.empty() ? "" : ", ") + candidate.name;
         }
         if (!spec) one.fail(key, "unknown parameter of " + name + "; allowed: " + allowed);
+        // null: a variant unsets what its base set; the strategy's own default applies
+        if (!one.has(key)) continue;
         values.emplace_back(key, one.number(key, spec->lo, spec->hi));
       }
       c.defaults[name] = values;

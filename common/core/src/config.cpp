@@ -1,6 +1,7 @@
 #include "cell/core/config.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 namespace cell {
@@ -21,13 +22,17 @@ std::string range_text(double lo, double hi) {
 
 }  // namespace
 
-ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<std::string> file, std::string path)
+ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<std::string> file, std::string path,
+                       std::shared_ptr<const Origins> origins)
     : node_(std::move(node)),
       file_(std::move(file)),
       path_(std::move(path)),
-      read_keys_(std::make_shared<std::set<std::string>>()) {}
+      read_keys_(std::make_shared<std::set<std::string>>()),
+      origins_(origins ? std::move(origins) : std::make_shared<const Origins>()) {}
 
-ConfigNode ConfigNode::load_file(const std::string& path) {
+namespace {
+
+YAML::Node load_yaml_map(const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -37,7 +42,97 @@ ConfigNode ConfigNode::load_file(const std::string& path) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
   }
   if (!root.IsMap()) throw ConfigError(path + ": expected a mapping at the top level");
-  return ConfigNode(root, std::make_shared<std::string>(path), "");
+  return root;
+}
+
+// Marks every field of `n` (a value inherited whole) as coming from `file`, unless an
+// older base is already named for it.
+void record_origin(const YAML::Node& n, const std::string& field, const std::string& file,
+                   std::map<std::string, std::string>& origins) {
+  origins.emplace(field, file);
+  if (!n.IsMap()) return;
+  for (auto it = n.begin(); it != n.end(); ++it)
+    record_origin(it->second, field + "." + it->first.as<std::string>(), file, origins);
+}
+
+// Merges `over` into a copy of `base`; each of base's fields that `over` does not set is
+// recorded as coming from `base_file`, unless `origins` already names an older base.
+YAML::Node merge(const YAML::Node& base, const YAML::Node& over, const std::string& prefix,
+                 const std::string& base_file, std::map<std::string, std::string>& origins) {
+  YAML::Node out(YAML::NodeType::Map);
+  for (auto it = base.begin(); it != base.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    const std::string field = prefix.empty() ? key : prefix + "." + key;
+    const YAML::Node mine = over[key];
+    if (!mine.IsDefined()) {
+      record_origin(it->second, field, base_file, origins);
+      out[key] = it->second;
+    } else if (mine.IsMap() && it->second.IsMap()) {
+      out[key] = merge(it->second, mine, field, base_file, origins);
+    } else {
+      out[key] = mine;
+    }
+  }
+  for (auto it = over.begin(); it != over.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    if (!base[key].IsDefined()) out[key] = it->second;
+  }
+  return out;
+}
+
+// Loads `path` with its base chain; `chain` holds the files being loaded, to stop a loop.
+YAML::Node load_with_bases(const std::string& path, std::vector<std::string>& chain,
+                           std::map<std::string, std::string>& origins) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::string canonical = fs::weakly_canonical(path, ec).string();
+  for (const auto& c : chain)
+    if (c == canonical) throw ConfigError(path + ": the base: chain comes back to this file");
+  chain.push_back(canonical);
+  YAML::Node root = load_yaml_map(path);
+  const YAML::Node base = root["base"];
+  if (!base.IsDefined() || base.IsNull()) return root;
+  if (!base.IsScalar() || base.Scalar().empty())
+    throw ConfigError(path + ": base: expected the path of another configuration file");
+  fs::path base_path = base.Scalar();
+  if (base_path.is_relative()) base_path = fs::path(path).parent_path() / base_path;
+  std::map<std::string, std::string> base_origins;
+  const YAML::Node base_root = load_with_bases(base_path.string(), chain, base_origins);
+  // what the base inherited keeps its own origin; the base's own fields are the base's
+  for (const auto& [field, file] : base_origins) origins.emplace(field, file);
+  YAML::Node mine = YAML::Clone(root);
+  mine.remove("base");
+  YAML::Node merged = merge(base_root, mine, "", base_path.string(), origins);
+  // a field this file sets is this file's, whatever the base had recorded under it
+  for (auto it = origins.begin(); it != origins.end();) {
+    bool overridden = false;
+    // walk with reset(): assigning a YAML::Node would overwrite the node it refers to
+    YAML::Node n;
+    n.reset(mine);
+    std::string rest = it->first;
+    for (;;) {
+      const auto dot = rest.find('.');
+      const std::string key = rest.substr(0, dot);
+      if (!n.IsMap() || !static_cast<const YAML::Node&>(n)[key].IsDefined()) break;
+      n.reset(static_cast<const YAML::Node&>(n)[key]);
+      if (dot == std::string::npos || !n.IsMap()) {
+        overridden = true;
+        break;
+      }
+      rest = rest.substr(dot + 1);
+    }
+    it = overridden ? origins.erase(it) : std::next(it);
+  }
+  return merged;
+}
+
+}  // namespace
+
+ConfigNode ConfigNode::load_file(const std::string& path) {
+  std::vector<std::string> chain;
+  auto origins = std::make_shared<Origins>();
+  YAML::Node root = load_with_bases(path, chain, *origins);
+  return ConfigNode(root, std::make_shared<std::string>(path), "", origins);
 }
 
 ConfigNode ConfigNode::parse(const std::string& text, const std::string& origin) {
@@ -51,10 +146,19 @@ ConfigNode ConfigNode::parse(const std::string& text, const std::string& origin)
   return ConfigNode(root, std::make_shared<std::string>(origin), "");
 }
 
+std::string ConfigNode::field(const std::string& key) const {
+  if (key.empty()) return path_;
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+std::string ConfigNode::file_of(const std::string& key) const {
+  auto it = origins_->find(field(key));
+  return it == origins_->end() ? *file_ : it->second;
+}
+
 std::string ConfigNode::where(const std::string& key) const {
-  std::string field = path_;
-  if (!key.empty()) field = field.empty() ? key : field + "." + key;
-  return *file_ + ": " + (field.empty() ? "(top level)" : field);
+  const std::string f = field(key);
+  return file_of(key) + ": " + (f.empty() ? "(top level)" : f);
 }
 
 void ConfigNode::fail(const std::string& key, const std::string& message) const {
@@ -74,7 +178,7 @@ ConfigNode ConfigNode::section(const std::string& key) const {
   YAML::Node n = child(key);
   if (!n.IsDefined() || n.IsNull()) fail(key, "missing section");
   if (!n.IsMap()) fail(key, "expected a mapping, got " + show(n));
-  return ConfigNode(n, file_, path_.empty() ? key : path_ + "." + key);
+  return ConfigNode(n, file_, field(key), origins_);
 }
 
 std::vector<std::string> ConfigNode::keys() const {

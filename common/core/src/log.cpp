@@ -1,6 +1,9 @@
 #include "cell/core/log.hpp"
 
+#include <sys/time.h>
+
 #include <cstdlib>
+#include <ctime>
 #include <mutex>
 
 namespace cell {
@@ -36,10 +39,21 @@ void log_set_min_level(LogLevel level) {
 void log_line(LogLevel level, const std::string& message) {
   std::lock_guard<std::mutex> lock(g_mutex);
   if (static_cast<int>(level) > static_cast<int>(g_min)) return;
-  if (journal())
+  if (journal()) {
+    // journald stamps each line itself
     std::fprintf(stderr, "<%d>%s: %s\n", static_cast<int>(level), g_component.c_str(), message.c_str());
-  else
-    std::fprintf(stderr, "%s [%s] %s\n", g_component.c_str(), level_name(level), message.c_str());
+  } else {
+    // A log file from several processes is read side by side: the wall-clock time to the
+    // millisecond lines up what each one saw.
+    timeval tv{};
+    gettimeofday(&tv, nullptr);
+    tm local{};
+    localtime_r(&tv.tv_sec, &local);
+    char stamp[32];
+    std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%S", &local);
+    std::fprintf(stderr, "%s.%03ld %s [%s] %s\n", stamp, static_cast<long>(tv.tv_usec / 1000), g_component.c_str(),
+                 level_name(level), message.c_str());
+  }
   std::fflush(stderr);
 }
 

@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 
 namespace cell::evaluation {
 
@@ -19,8 +18,7 @@ const char* to_string(TaskState s) {
 CellConfig cell_config_from_file(const std::string& path) {
   const ConfigNode root = ConfigNode::load_file(path);
   CellConfig c;
-  const std::string base_dir = std::filesystem::path(path).parent_path().string();
-  c.sim = sim::sim_config_from_config(root.section("sim"), base_dir);
+  c.sim = sim::sim_config_from_config(root.section("sim"));
   c.sensor = sensing::pipeline_config_from_config(root.section("sensor"));
   c.robot = scara_geometry_from_config(root.section("robot"));
   c.motion = motion::servo_config_from_config(root.section("motion"));

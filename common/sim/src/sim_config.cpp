@@ -1,16 +1,17 @@
 #include <climits>
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include "cell/sim/cell_sim.hpp"
 
 namespace cell::sim {
 
-SimConfig sim_config_from_config(const ConfigNode& s, const std::string& base_dir) {
+SimConfig sim_config_from_config(const ConfigNode& s) {
   SimConfig c;
-  // scene path, relative to the configuration's directory unless absolute
   const std::string scene = s.text("scene");
   if (scene.empty()) s.fail("scene", "expected a path to an MJCF file, got an empty string");
+  const std::string base_dir = std::filesystem::path(s.file_of("scene")).parent_path().string();
   c.scene_path = (scene.front() == '/' || base_dir.empty()) ? scene : base_dir + "/" + scene;
 
   // timing: the tick must be a whole number of physics steps

@@ -272,6 +272,69 @@ TEST_F(ConfigFile, MissingFileNamesTheFile) {
   EXPECT_CONTAINS(msg, "cannot read");
 }
 
+// base: a variant lists what differs from the cell it starts from.
+std::string name_of(const std::string& path) { return path.substr(path.find_last_of('/') + 1); }
+
+TEST_F(ConfigFile, BaseIsMergedKeyByKeyAndTheVariantWins) {
+  const std::string base = write("base.yaml",
+                                 "sim:\n  scene: phase1.xml\n  seed: 7\n"
+                                 "motion:\n  command_timeout: 0.05\n  workspace:\n    x: [0.2, 0.8]\n    y: [-0.5, 0.5]\n"
+                                 "learn:\n  min_dt: 0.5\n");
+  const std::string variant = write("variant.yaml", "base: " + name_of(base) +
+                                                        "\nsim:\n  scene: phase3.xml\n"
+                                                        "motion:\n  workspace:\n    x: [0.3, 0.7]\n"
+                                                        "task:\n  start: [0.55, 0, 0.08, 0]\n");
+  const ConfigNode root = ConfigNode::load_file(variant);
+  EXPECT_FALSE(root.has("base")) << "base: is consumed, not a section";
+  const ConfigNode sim = root.section("sim");
+  EXPECT_EQ(sim.text("scene"), "phase3.xml");             // the variant's
+  EXPECT_EQ(sim.integer("seed", 0, 100), 7);              // the base's
+  const ConfigNode ws = root.section("motion").section("workspace");
+  EXPECT_DOUBLE_EQ(ws.number_list("x", 2, 0, 1)[0], 0.3);  // a list replaces the base's whole
+  EXPECT_DOUBLE_EQ(ws.number_list("y", 2, -1, 1)[0], -0.5);
+  EXPECT_DOUBLE_EQ(root.section("motion").number("command_timeout", 0, 1), 0.05);
+  EXPECT_DOUBLE_EQ(root.section("learn").number("min_dt", 0, 1), 0.5);
+  EXPECT_TRUE(root.has("task"));
+  // a finished section still rejects a key that neither file should have
+  const ConfigNode learn = root.section("learn");
+  learn.number("min_dt", 0, 1);
+  EXPECT_NO_THROW(learn.finish());
+}
+
+TEST_F(ConfigFile, MessagesAndRelativePathsNameTheFileAValueCameFrom) {
+  const std::string base = write("base2.yaml", "motion:\n  command_timeout: 5\n  rate_hz: 1000\nsim:\n  seed: 7\n");
+  const std::string variant =
+      write("variant2.yaml", "base: " + name_of(base) + "\nmotion:\n  rate_hz: 20000\nsim:\n  scene: phase3.xml\n");
+  const ConfigNode root = ConfigNode::load_file(variant);
+  const ConfigNode motion = root.section("motion");
+  EXPECT_CONTAINS(config_error([&] { motion.number("command_timeout", 0.001, 1); }),
+                  base + ": motion.command_timeout");
+  EXPECT_CONTAINS(config_error([&] { motion.number("rate_hz", 10, 10000); }), variant + ": motion.rate_hz");
+  EXPECT_EQ(root.section("sim").file_of("scene"), variant);
+  EXPECT_EQ(root.section("sim").file_of("seed"), base);
+}
+
+TEST_F(ConfigFile, ABaseOfABaseKeepsItsOrigin) {
+  const std::string a = write("a.yaml", "sim:\n  seed: 7\n  scene: a.xml\n");
+  const std::string b = write("b.yaml", "base: " + name_of(a) + "\nsim:\n  scene: b.xml\n");
+  const std::string c = write("c.yaml", "base: " + name_of(b) + "\nmotion:\n  rate_hz: 1000\n");
+  const ConfigNode sim = ConfigNode::load_file(c).section("sim");
+  EXPECT_EQ(sim.text("scene"), "b.xml");
+  EXPECT_EQ(sim.file_of("scene"), b);
+  EXPECT_EQ(sim.file_of("seed"), a);
+}
+
+TEST_F(ConfigFile, ABaseChainThatLoopsOrAMissingBaseIsAnError) {
+  const std::string x = dir_ + "x.yaml", y = dir_ + "y.yaml";
+  write("x.yaml", "base: " + name_of(y) + "\nsim:\n  seed: 1\n");
+  write("y.yaml", "base: " + name_of(x) + "\nsim:\n  seed: 2\n");
+  EXPECT_CONTAINS(config_error([&] { ConfigNode::load_file(x); }), "comes back to this file");
+  const std::string lone = write("lone.yaml", "base: nowhere.yaml\nsim:\n  seed: 1\n");
+  EXPECT_CONTAINS(config_error([&] { ConfigNode::load_file(lone); }), "nowhere.yaml: cannot read the file");
+  const std::string listed = write("listed.yaml", "base: [a, b]\n");
+  EXPECT_CONTAINS(config_error([&] { ConfigNode::load_file(listed); }), listed + ": base: expected the path");
+}
+
 // periodic.hpp: only what does not depend on the machine's timing.
 TEST(PeriodicTimer, CountsCyclesAndKeepsAPositivePeriod) {
   PeriodicTimer t(100000);  // 0.1 ms

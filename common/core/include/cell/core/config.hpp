@@ -5,10 +5,16 @@
 //   cell.yaml: motion.command_timeout: expected a number in [0.001, 1], got 5
 // A section that has been read completely is closed with `finish()`, which rejects any
 // key that was not read (a misspelt key is an error, not a silent default).
+//
+// A file may start from another one: a top-level `base: OTHER.yaml` (relative to the file
+// that names it) loads OTHER first, then this file's mappings are merged into it key by
+// key, recursively; a scalar or a list replaces the base's whole value. So a cell variant
+// lists only what differs. Messages name the file a value came from.
 
 #include <yaml-cpp/yaml.h>
 
 #include <array>
+#include <map>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -25,7 +31,8 @@ class ConfigError : public std::runtime_error {
 
 class ConfigNode {
  public:
-  /// Loads a YAML file. @throw ConfigError if it cannot be read or parsed.
+  /// Loads a YAML file and its `base:` chain. @throw ConfigError if one cannot be read or
+  /// parsed, or the chain loops.
   static ConfigNode load_file(const std::string& path);
   /// Parses YAML text; `origin` names it in messages. @throw ConfigError
   static ConfigNode parse(const std::string& text, const std::string& origin);
@@ -66,11 +73,18 @@ class ConfigNode {
   /// "file: a.b.c" for messages about this node or one of its keys.
   std::string where(const std::string& key = "") const;
   const std::string& file() const { return *file_; }
+  /// The file `key` of this node was read from: this file, or the base it was inherited
+  /// from. Relative paths in the configuration are relative to that file's directory.
+  std::string file_of(const std::string& key) const;
   /// Throws a ConfigError about `key` of this node with `message`.
   [[noreturn]] void fail(const std::string& key, const std::string& message) const;
 
  private:
-  ConfigNode(YAML::Node node, std::shared_ptr<std::string> file, std::string path);
+  /// Dotted field path -> file, for the values a file inherited from its base.
+  using Origins = std::map<std::string, std::string>;
+  ConfigNode(YAML::Node node, std::shared_ptr<std::string> file, std::string path,
+             std::shared_ptr<const Origins> origins = nullptr);
+  std::string field(const std::string& key) const;
   YAML::Node child(const std::string& key) const;  // marks key as read; null if absent
   double to_number(const YAML::Node& n, const std::string& key, double lo, double hi) const;
 
@@ -78,6 +92,7 @@ class ConfigNode {
   std::shared_ptr<std::string> file_;
   std::string path_;
   std::shared_ptr<std::set<std::string>> read_keys_;
+  std::shared_ptr<const Origins> origins_;
 };
 
 }  // namespace cell

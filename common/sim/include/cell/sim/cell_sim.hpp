@@ -48,9 +48,10 @@ struct SimConfig {
 };
 
 /// Reads `section` (keys scene, tick_period, timestep, sensor_yaw_deg, force_noise,
-/// torque_noise, offset, seed, initial_joints). Relative scene paths are resolved
-/// against `base_dir`. @throw ConfigError
-SimConfig sim_config_from_config(const ConfigNode& section, const std::string& base_dir);
+/// torque_noise, offset, seed, initial_joints). A relative scene path is relative to the
+/// directory of the file that sets it (the variant, or the base it inherits from).
+/// @throw ConfigError
+SimConfig sim_config_from_config(const ConfigNode& section);
 
 struct RawReading {
   Vec3 force;   ///< [N] sensor frame
