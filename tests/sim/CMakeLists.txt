@@ -62,3 +62,11 @@ foreach(claim phase1-guarded phase1-active-compliance phase2 phase3-clean phase4
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paper_claims.py $<TARGET_FILE:cell-eval> ${claim})
   set_tests_properties(paper_claim_${claim} PROPERTIES LABELS claims TIMEOUT 900)
 endforeach()
+
+# the contact prefilter changes nothing but the cost: each phase with and without it
+add_executable(test_contact_prefilter test_contact_prefilter.cpp)
+target_link_libraries(test_contact_prefilter PRIVATE cell::evaluation cell::sim mujoco::mujoco GTest::gtest_main
+                      cell::warnings)
+target_compile_definitions(test_contact_prefilter PRIVATE
+  CELL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config")
+add_test(NAME test_contact_prefilter COMMAND test_contact_prefilter)

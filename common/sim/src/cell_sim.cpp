@@ -1,5 +1,7 @@
 #include "cell/sim/cell_sim.hpp"
 
+#include "cell/sim/contact_prefilter.hpp"
+
 #include <mujoco/mujoco.h>
 
 #include <cmath>
@@ -30,6 +32,7 @@ void install_handlers() {
   std::call_once(once, [] {
     mju_user_error = on_mujoco_error;
     mju_user_warning = on_mujoco_warning;
+    use_contact_prefilter(true);
   });
 }
 
