@@ -1,7 +1,11 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  QoS of the cell, all processes on one host: shared memory, and UDPv4 on the loopback
-  interface only (so that DDS tools on the host can still join; nothing leaves the host).
+  QoS of the cell, all processes on one host: shared memory only, so nothing leaves the
+  host and nothing is sent twice. (With UDPv4 on the loopback next to it, Fast DDS 2.9
+  sent every sample over both to each local reader: cell-bench measured 1000 UDP sends a
+  second from cell-motion alone, and 6 to 12 % of a core more for the three services.)
+  Shared memory is per user: the services and the tools that talk to them (cellctl, other
+  DDS tools with Fast DDS's default transports) run as the same user.
   Loaded by every service (see cell/dds/topics.hpp for which topic uses which profile).
   Point FASTDDS_DEFAULT_PROFILES_FILE, or the services' flag (profiles), at
   profiles-udp.xml or profiles-discovery-server.xml to run the cell across hosts.
@@ -12,16 +16,6 @@
       <transport_descriptor>
         <transport_id>shm</transport_id>
         <type>SHM</type>
-        <maxInitialPeersRange>32</maxInitialPeersRange>
-      </transport_descriptor>
-      <transport_descriptor>
-        <transport_id>udp_loopback</transport_id>
-        <type>UDPv4</type>
-        <!-- the loopback interface has no multicast: discovery is unicast to the initial
-             peer below, on the ports of participant ids 0..31 (the default 4 is too few
-             for a cell of six or more processes plus tools) -->
-        <maxInitialPeersRange>32</maxInitialPeersRange>
-        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
       </transport_descriptor>
     </transport_descriptors>
 
@@ -30,12 +24,8 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
           <transport_id>shm</transport_id>
-          <transport_id>udp_loopback</transport_id>
         </userTransports>
         <builtin>
-          <initialPeersList>
-            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
-          </initialPeersList>
           <discovery_config>
             <!-- a dead process is noticed within 3 s rather than the default 20 s -->
             <leaseDuration><sec>3</sec></leaseDuration>
