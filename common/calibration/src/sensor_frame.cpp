@@ -255,6 +255,20 @@ std::string to_text(const SensorFrameReport& r) {
 
 // ---- the configuration writer
 
+namespace {
+// The edited text must read back as the new value. Returns it.
+std::string read_back(const std::string& out, double alpha_deg, const std::string& field) {
+  try {
+    const YAML::Node root = YAML::Load(out);
+    const double back = root["sensor"]["sensor_yaw_deg"].as<double>();
+    if (std::abs(back - alpha_deg) > 1e-6) throw ConfigError(field + "reads back as " + number_text(back));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(field + "the edited file does not read back: " + e.what());
+  }
+  return out;
+}
+}  // namespace
+
 std::string set_sensor_yaw_in_text(const std::string& text, double alpha_deg,
                                    const std::string& origin) {
   const std::string field = origin + ": sensor.sensor_yaw_deg: ";
@@ -284,6 +298,29 @@ std::string set_sensor_yaw_in_text(const std::string& text, double alpha_deg,
     const std::string rest = trim(l.substr(7));
     if (rest.empty() || rest[0] == '#') sections.push_back(i);
   }
+  // A variant that starts from a base (cell/core/config.hpp) may not set the sensor's yaw
+  // at all: the calibrated value is then added to it, overriding the base's.
+  bool has_base = false;
+  for (const auto& line : lines) has_base = has_base || body(line).compare(0, 5, "base:") == 0;
+  char value_text[64];
+  std::snprintf(value_text, sizeof value_text, "%.6f", alpha_deg);
+  std::string value = value_text;
+  if (value == "-0.000000") value = "0.000000";
+  const std::string added_comment = "  # written by cell-calibrate (overrides the base's)";
+  const auto joined = [](const std::vector<std::string>& ls) {
+    std::string out;
+    for (std::size_t k = 0; k < ls.size(); ++k) out += (k ? "\n" : "") + ls[k];
+    return out;
+  };
+  if (sections.empty() && has_base) {
+    // after the last line with content, so a final newline stays the last character
+    std::size_t at = lines.size();
+    while (at > 0 && body(lines[at - 1]).empty()) --at;
+    const bool crlf = !lines.empty() && !lines[0].empty() && lines[0].back() == '\r';
+    const std::string eol = crlf ? "\r" : "";
+    lines.insert(lines.begin() + at, {eol, "sensor:" + eol, "  sensor_yaw_deg: " + value + added_comment + eol});
+    return read_back(joined(lines), alpha_deg, field);
+  }
   if (sections.size() != 1)
     throw ConfigError(origin + ": expected exactly one top-level 'sensor:' section (block "
                       "mapping), found " + std::to_string(sections.size()));
@@ -308,6 +345,13 @@ std::string set_sensor_yaw_in_text(const std::string& text, double alpha_deg,
     const std::size_t after = l.find_first_not_of(" \t", lead + key.size());
     if (after != std::string::npos && l[after] == ':') hits.push_back(i);
   }
+  if (hits.empty() && has_base) {
+    const bool crlf = !lines[sections[0]].empty() && lines[sections[0]].back() == '\r';
+    const std::size_t lead = indent == std::string::npos ? 2 : indent;
+    lines.insert(lines.begin() + sections[0] + 1,
+                 std::string(lead, ' ') + "sensor_yaw_deg: " + value + added_comment + (crlf ? "\r" : ""));
+    return read_back(joined(lines), alpha_deg, field);
+  }
   if (hits.size() != 1)
     throw ConfigError(field + "expected the key exactly once in the sensor section, found " +
                       std::to_string(hits.size()));
@@ -329,10 +373,6 @@ std::string set_sensor_yaw_in_text(const std::string& text, double alpha_deg,
   if (trim(value_part).empty())
     throw ConfigError(field + "the key has no value on its line, not edited");
   const std::size_t value_start = l.find_first_not_of(" \t", colon + 1);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6f", alpha_deg);
-  std::string value = buf;
-  if (value == "-0.000000") value = "0.000000";
   std::string edited = l.substr(0, value_start) + value;
   if (comment != std::string::npos) {
     const std::size_t pad = edited.size() < comment ? comment - edited.size() : 1;
@@ -340,19 +380,7 @@ std::string set_sensor_yaw_in_text(const std::string& text, double alpha_deg,
   }
   lines[i] = edited + (cr ? "\r" : "");
 
-  std::string out;
-  for (std::size_t k = 0; k < lines.size(); ++k) out += (k ? "\n" : "") + lines[k];
-
-  // the edited text must read back as the new value
-  try {
-    const YAML::Node root = YAML::Load(out);
-    const double back = root["sensor"]["sensor_yaw_deg"].as<double>();
-    if (std::abs(back - alpha_deg) > 1e-6) throw ConfigError(field + "reads back as " +
-                                                             number_text(back));
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(field + "the edited file does not read back: " + e.what());
-  }
-  return out;
+  return read_back(joined(lines), alpha_deg, field);
 }
 
 void write_sensor_yaw(const std::string& config_path, double alpha_deg) {

@@ -361,6 +361,32 @@ TEST(SensorYawWriter, RefusesWhenTheKeyIsNotFoundExactlyOnce) {
   EXPECT_EQ(dir.entries(), 1u);
 }
 
+TEST(SensorYawWriter, AVariantOfABaseGetsTheYawAddedAndTheBaseIsUntouched) {
+  TempDir dir;
+  const std::string base_text = "sensor:\n  rate_hz: 1000\n  sensor_yaw_deg: 3.0\nsim:\n  seed: 7\n";
+  write_all(dir.file("base.yaml"), base_text);
+  // no sensor section: one is added, after the last line
+  const std::string bare = "# a variant\nbase: base.yaml\nsim:\n  seed: 8\n";
+  write_all(dir.file("bare.yaml"), bare);
+  write_sensor_yaw(dir.file("bare.yaml"), -1.5);
+  const ConfigNode a = ConfigNode::load_file(dir.file("bare.yaml"));
+  EXPECT_DOUBLE_EQ(a.section("sensor").number("sensor_yaw_deg", -180, 180), -1.5);
+  EXPECT_EQ(a.section("sensor").integer("rate_hz", 1, 100000), 1000);  // still the base's
+  EXPECT_EQ(read_all(dir.file("bare.yaml")).substr(0, bare.size()), bare);
+  // a sensor section without the key: the key is added to it
+  write_all(dir.file("partial.yaml"), "base: base.yaml\nsensor:\n    rate_hz: 500\nsim:\n  seed: 8\n");
+  write_sensor_yaw(dir.file("partial.yaml"), 2.25);
+  const ConfigNode b = ConfigNode::load_file(dir.file("partial.yaml"));
+  EXPECT_DOUBLE_EQ(b.section("sensor").number("sensor_yaw_deg", -180, 180), 2.25);
+  EXPECT_EQ(b.section("sensor").integer("rate_hz", 1, 100000), 500);
+  EXPECT_DOUBLE_EQ(b.section("sim").number("seed", 0, 100), 8);
+  // written twice: the added key is edited in place, not added again
+  write_sensor_yaw(dir.file("partial.yaml"), 2.5);
+  EXPECT_DOUBLE_EQ(ConfigNode::load_file(dir.file("partial.yaml")).section("sensor").number("sensor_yaw_deg", -180, 180),
+                   2.5);
+  EXPECT_EQ(read_all(dir.file("base.yaml")), base_text);
+}
+
 TEST(SensorYawWriter, KeepsCrLfAndAFileWithoutFinalNewline) {
   const std::string crlf = "# c\r\nsensor:   # the sensor\r\n  sensor_yaw_deg: 0   # yaw\r\n"
                            "  rate_hz: 1000\r\nrobot:\r\n  l1: 0.45";

@@ -106,9 +106,12 @@ std::string to_text(const SensorFrameReport& report);
 /// `alpha_deg`, changing only the value on that line (comments, order, spacing of the
 /// rest of the file are kept). The file is replaced atomically: a temporary file in the
 /// same directory, flushed to disk, renamed over the original (keeping its permissions),
-/// so a crash leaves the old or the new file, never half of one.
+/// so a crash leaves the old or the new file, never half of one. A variant that starts from
+/// a base (`base:`) and does not set the key gets it added (in its `sensor:` section, or in
+/// one added at the end), overriding the base's; the base file is not touched.
 /// @throw cell::ConfigError the file cannot be read or written, the `sensor:` section or
-///        its `sensor_yaw_deg` key is not found exactly once, alpha_deg is not finite or
+///        its `sensor_yaw_deg` key is not found exactly once (and the file has no base to
+///        inherit them from), alpha_deg is not finite or
 ///        outside [−180, 180], or the edited text does not read back as the new value.
 void write_sensor_yaw(const std::string& config_path, double alpha_deg);
 
