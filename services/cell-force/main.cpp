@@ -2,6 +2,12 @@
 // with the robot's latest state, goes through the task's strategy; the command it returns
 // goes to cell-motion, answering that wrench's sequence number. Publishes the task status.
 //
+// Threads: the control step runs in Fast DDS's thread that receives the wrench, the moment
+// it arrives (handing it to another thread cost a wake-up per sample: tens of µs and a few
+// % of a core on a VM). The service's own loop, every 2 ms, handles task requests, holds
+// the robot still when wrenches stop coming, fails the task on stale data, publishes the
+// status and pings the watchdog. One mutex guards the state both touch.
+//
 // Safety: a task fails and the robot is stopped when the wrench or the robot state is not
 // fresh, when the sensor flags a sample, when the robot reports a fault, or when a force
 // limit is exceeded.
@@ -9,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <mutex>
 #include <optional>
 
 #include "cell/control/force_config.hpp"
@@ -32,11 +39,10 @@ const char* kUsage =
     "usage: cell-force --config FILE [--domain N] [--profiles FILE]\n"
     "reads the 'force' section of the cell configuration";
 
-class ForceService {
+class ForceService : public eprosima::fastdds::dds::DataReaderListener {
  public:
   ForceService(const control::ForceConfig& config, cell::dds::Participant& p)
       : config_(config),
-        wrenches_(p, topics::kWrench, qos::kStreamReader),
         states_(p, topics::kRobotState, qos::kStreamReader),
         requests_(p, topics::kTaskRequest, qos::kRequestReader),
         commands_(p, topics::kRobotCommand, qos::kCommandWriter),
@@ -45,30 +51,40 @@ class ForceService {
         trajectories_(p, topics::kTrajectory, qos::kStatusReader) {
     status_.state(msg::TASK_IDLE);
     publish_status();
+    // last: from here on the listener may run
+    wrenches_ = std::make_unique<cell::dds::Reader<msg::WrenchPubSubType>>(p, topics::kWrench, qos::kStreamReader, this);
+  }
+  ~ForceService() override { wrenches_.reset(); }  // no callback after this
+
+  // Fast DDS's thread, a wrench sample arrived: the control step, at once.
+  void on_data_available(eprosima::fastdds::dds::DataReader*) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // A sample flagged stale or untared is no measurement: the task holds still as if
+    // none had come, and fails once the last good one is older than the deadline.
+    if (wrenches_->take_latest(incoming_) == 0 || (incoming_.flags() & (msg::WRENCH_STALE | msg::WRENCH_UNTARED)))
+      return;
+    const int64_t now = monotonic_ns();
+    wrench_ = incoming_;
+    wrench_rx_ns_ = now;
+    wrench_rx_realtime_ns_ = realtime_ns();
+    if (states_.take_latest(state_) > 0) state_rx_ns_ = now;
+    if (supervisor_) control_cycle(now);
   }
 
   void spin() {
+    PeriodicTimer timer(kLoopPeriod);
     while (!stop_requested()) {
+      timer.wait();
       notify_watchdog();
-      // A sample flagged stale or untared is no measurement: the task holds still as if
-      // none had come, and fails once the last good one is older than the deadline.
-      bool got_wrench = wrenches_.wait(std::chrono::milliseconds(2)) && wrenches_.take_latest(incoming_) > 0 &&
-                        (incoming_.flags() & (msg::WRENCH_STALE | msg::WRENCH_UNTARED)) == 0;
+      std::lock_guard<std::mutex> lock(mutex_);
       const int64_t now = monotonic_ns();
-      if (got_wrench) {
-        wrench_ = incoming_;
-        wrench_rx_ns_ = now;
-        wrench_rx_realtime_ns_ = realtime_ns();
-      }
       if (states_.take_latest(state_) > 0) state_rx_ns_ = now;
       while (trajectories_.take(trajectory_msg_)) on_trajectory();
       while (requests_.take(request_)) handle_request(now);
-      if (supervisor_) {
-        if (got_wrench) control_cycle(now);
-        else wait_for_wrench(now);
-      }
+      if (supervisor_ && now - wrench_rx_ns_ > kHoldAfterNs) wait_for_wrench(now);
       if (supervisor_ && now - status_ns_ > 100000000) publish_status();
     }
+    std::lock_guard<std::mutex> lock(mutex_);
     if (supervisor_) finish(msg::TASK_ABORTED, "cell-force is stopping; robot stopped");
   }
 
@@ -172,6 +188,7 @@ class ForceService {
     if (now - command_ns_ > kHoldAfterNs) send(control::Command::velocity(Eigen::Vector4d::Zero()));
   }
   static constexpr int64_t kHoldAfterNs = 3000000;  // 3 ms without a wrench: hold
+  static constexpr int64_t kLoopPeriod = 2000000;  // [ns] the service's own loop
 
   void control_cycle(int64_t now) {
     if (wrench_.flags() & msg::WRENCH_SATURATED)
@@ -288,7 +305,7 @@ class ForceService {
   }
 
   control::ForceConfig config_;
-  cell::dds::Reader<msg::WrenchPubSubType> wrenches_;
+  std::mutex mutex_;
   cell::dds::Reader<msg::RobotStatePubSubType> states_;
   cell::dds::Reader<msg::TaskRequestPubSubType> requests_;
   cell::dds::Writer<msg::MotionCommandPubSubType> commands_;
@@ -308,6 +325,7 @@ class ForceService {
   int64_t wrench_rx_ns_ = 0, state_rx_ns_ = 0, status_ns_ = 0, start_stamp_ns_ = 0, command_ns_ = 0;
   int64_t wrench_rx_realtime_ns_ = 0;
   uint64_t command_seq_ = 0, first_command_seq_ = 0, status_seq_ = 0;
+  std::unique_ptr<cell::dds::Reader<msg::WrenchPubSubType>> wrenches_;  // last: destroyed first
 };
 
 int run(const ServiceArgs& args) {
