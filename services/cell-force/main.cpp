@@ -54,11 +54,19 @@ class ForceService : public eprosima::fastdds::dds::DataReaderListener {
     // last: from here on the listener may run
     wrenches_ = std::make_unique<cell::dds::Reader<msg::WrenchPubSubType>>(p, topics::kWrench, qos::kStreamReader, this);
   }
-  ~ForceService() override { wrenches_.reset(); }  // no callback after this
+  ~ForceService() override {
+    // a callback already running returns at the lock; the reader's deletion waits for it
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      closing_ = true;
+    }
+    wrenches_.reset();
+  }
 
   // Fast DDS's thread, a wrench sample arrived: the control step, at once.
   void on_data_available(eprosima::fastdds::dds::DataReader*) override {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (closing_) return;
     // A sample flagged stale or untared is no measurement: the task holds still as if
     // none had come, and fails once the last good one is older than the deadline.
     if (wrenches_->take_latest(incoming_) == 0 || (incoming_.flags() & (msg::WRENCH_STALE | msg::WRENCH_UNTARED)))
@@ -306,6 +314,7 @@ class ForceService : public eprosima::fastdds::dds::DataReaderListener {
 
   control::ForceConfig config_;
   std::mutex mutex_;
+  bool closing_ = false;  ///< set before the wrench reader goes: no callback touches it then
   cell::dds::Reader<msg::RobotStatePubSubType> states_;
   cell::dds::Reader<msg::TaskRequestPubSubType> requests_;
   cell::dds::Writer<msg::MotionCommandPubSubType> commands_;

@@ -6,17 +6,37 @@ namespace cell::drivers {
 
 SimForceSensor::SimForceSensor(cell::dds::Participant& p) : reader_(p, topics::kSimRawWrench, qos::kStreamReader) {}
 
+SimForceSensor::~SimForceSensor() { reader_.set_listener(nullptr); }
+
 bool SimForceSensor::read(RawSample& out, std::chrono::nanoseconds timeout) {
   if (!reader_.take(sample_)) {
     if (!reader_.wait(timeout) || !reader_.take(sample_)) return false;
   }
+  convert(out);
+  return true;
+}
+
+bool SimForceSensor::deliver_to(std::function<void(const RawSample&)> on_reading) {
+  on_reading_ = std::move(on_reading);
+  reader_.set_listener(this);  // what came before goes with the next sample
+  return true;
+}
+
+// Fast DDS's receiving thread: every reading, in order.
+void SimForceSensor::on_data_available(eprosima::fastdds::dds::DataReader*) {
+  while (reader_.take(sample_)) {
+    convert(delivered_);
+    on_reading_(delivered_);
+  }
+}
+
+void SimForceSensor::convert(RawSample& out) const {
   out.seq = sample_.header().seq();
   out.stamp_ns = sample_.header().stamp_ns();
   for (int i = 0; i < 3; ++i) {
     out.reading.force(i) = sample_.force()[i];
     out.reading.torque(i) = sample_.torque()[i];
   }
-  return true;
 }
 
 SimArm::SimArm(cell::dds::Participant& p)

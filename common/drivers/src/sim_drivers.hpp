@@ -9,15 +9,23 @@
 
 namespace cell::drivers {
 
-class SimForceSensor final : public ForceSensorDriver {
+class SimForceSensor final : public ForceSensorDriver, eprosima::fastdds::dds::DataReaderListener {
  public:
   explicit SimForceSensor(cell::dds::Participant& p);
+  ~SimForceSensor() override;
   std::string description() const override { return "sim (topic cell/sim/ft_raw)"; }
   bool read(RawSample& out, std::chrono::nanoseconds timeout) override;
+  bool deliver_to(std::function<void(const RawSample&)> on_reading) override;
 
  private:
-  cell::dds::Reader<msg::RawWrenchPubSubType> reader_;
+  void on_data_available(eprosima::fastdds::dds::DataReader*) override;
+  void convert(RawSample& out) const;
+
   msg::RawWrench sample_;
+  RawSample delivered_;
+  std::function<void(const RawSample&)> on_reading_;
+  // last, so destroyed first: its deletion waits for a running callback, which uses the rest
+  cell::dds::Reader<msg::RawWrenchPubSubType> reader_;
 };
 
 class SimArm final : public ArmDriver {

@@ -155,6 +155,10 @@ class Reader {
     return st.current_count;
   }
   fdds::DataReader* get() { return reader_; }
+  /// Calls `listener` on data from now on (nullptr: no more calls once this returns).
+  void set_listener(fdds::DataReaderListener* listener) {
+    reader_->set_listener(listener, listener ? fdds::StatusMask::data_available() : fdds::StatusMask::none());
+  }
 
  private:
   Participant& participant_;

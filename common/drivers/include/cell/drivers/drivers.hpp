@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -35,6 +36,15 @@ class ForceSensorDriver {
   /// Blocks until the next reading, at most `timeout`. False on timeout (no reading).
   /// Real-time safe: no allocation.
   virtual bool read(RawSample& out, std::chrono::nanoseconds timeout) = 0;
+  /// A driver whose readings arrive on a thread of its own (a middleware's receiving
+  /// thread) can instead hand each one to `on_reading` on that thread, saving the service
+  /// a wake-up per reading. Returns false if this driver cannot (then use read()); after
+  /// true, read() must not be called. `on_reading` must not block. Call once, before the
+  /// first reading; the driver stops calling it when destroyed.
+  virtual bool deliver_to(std::function<void(const RawSample&)> on_reading) {
+    (void)on_reading;
+    return false;
+  }
 };
 
 struct ArmState {
