@@ -51,8 +51,11 @@ class ForceService : public eprosima::fastdds::dds::DataReaderListener {
         trajectories_(p, topics::kTrajectory, qos::kStatusReader) {
     status_.state(msg::TASK_IDLE);
     publish_status();
-    // last: from here on the listener may run
-    wrenches_ = std::make_unique<cell::dds::Reader<msg::WrenchPubSubType>>(p, topics::kWrench, qos::kStreamReader, this);
+    // Last: the listener may run from within the reader's creation on (Fast DDS's thread
+    // starts as soon as a writer matches), and does nothing until the reader is stored.
+    auto wrenches = std::make_unique<cell::dds::Reader<msg::WrenchPubSubType>>(p, topics::kWrench, qos::kStreamReader, this);
+    std::lock_guard<std::mutex> lock(mutex_);
+    wrenches_ = std::move(wrenches);
   }
   ~ForceService() override {
     // a callback already running returns at the lock; the reader's deletion waits for it
@@ -66,7 +69,7 @@ class ForceService : public eprosima::fastdds::dds::DataReaderListener {
   // Fast DDS's thread, a wrench sample arrived: the control step, at once.
   void on_data_available(eprosima::fastdds::dds::DataReader*) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (closing_) return;
+    if (closing_ || !wrenches_) return;
     // A sample flagged stale or untared is no measurement: the task holds still as if
     // none had come, and fails once the last good one is older than the deadline.
     if (wrenches_->take_latest(incoming_) == 0 || (incoming_.flags() & (msg::WRENCH_STALE | msg::WRENCH_UNTARED)))
