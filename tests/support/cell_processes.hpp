@@ -103,9 +103,18 @@ class CellProcesses {
     return it != children_.end() && it->second->running();
   }
 
-  /// SIGTERM everything, SIGKILL what is still there after 5 s.
+  /// SIGTERM everything, SIGKILL what is still there after 5 s. A process that had ended
+  /// before (a crash during the test) is reported on stdout with how it ended.
   std::map<std::string, int> stop_all() {
     std::map<std::string, int> codes;
+    for (auto& [name, child] : children_) {
+      if (child->running()) continue;
+      const int st = child->status();
+      std::cout << name << " had ended before the test stopped it: "
+                << (WIFSIGNALED(st) ? "killed by signal " + std::to_string(WTERMSIG(st))
+                                    : "exit code " + std::to_string(WEXITSTATUS(st)))
+                << " (log " << log_of(name) << ")" << std::endl;
+    }
     for (auto& [name, child] : children_) child->signal(SIGTERM);
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
     for (auto& [name, child] : children_) {
