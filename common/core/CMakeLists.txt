@@ -1,6 +1,7 @@
 add_library(cell_core
   src/config.cpp
   src/log.cpp
+  src/number_text.cpp
   src/periodic.cpp
   src/process.cpp
   src/child_process.cpp)

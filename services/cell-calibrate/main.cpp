@@ -55,6 +55,7 @@
 #include "cell/calibration/calibration_procedure.hpp"
 #include "cell/calibration/sensor_frame.hpp"
 #include "cell/core/config.hpp"
+#include "cell/core/number_text.hpp"
 #include "cell/core/periodic.hpp"
 #include "cell/core/process.hpp"
 #include "cell/dds/participant.hpp"
@@ -80,14 +81,6 @@ const char* kUsage =
 [[noreturn]] void usage_error(const std::string& what) {
   std::cerr << "cell-calibrate: " << what << "\n" << kUsage << std::endl;
   std::exit(2);
-}
-
-bool parse_number(const std::string& text, double& out) {
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtod(text.c_str(), &end);
-  return !text.empty() && end == text.c_str() + text.size() && errno == 0 &&
-         std::isfinite(out);
 }
 
 bool parse_integer(const std::string& text, long long lo, long long hi, long long& out) {
@@ -154,8 +147,8 @@ Options parse(int argc, char** argv) {
       const std::string v = argv[++i];
       const auto comma = v.find(',');
       double x = 0.0, y = 0.0;
-      if (comma == std::string::npos || !parse_number(v.substr(0, comma), x) ||
-          !parse_number(v.substr(comma + 1), y))
+      if (comma == std::string::npos || !parse_finite_number(v.substr(0, comma), x) ||
+          !parse_finite_number(v.substr(comma + 1), y))
         usage_error("--tool-side: '" + v + "' is not X,Y (two finite numbers, m)");
       o.fit.tool_side = Eigen::Vector2d(x, y);
       o.tool_side_given = true;

@@ -25,6 +25,7 @@
 #include "cell/control/strategy.hpp"
 #include "cell/core/config.hpp"
 #include "cell/core/log.hpp"
+#include "cell/core/number_text.hpp"
 #include "cell/evaluation/in_process_cell.hpp"
 #include "cell/sim/cell_sim.hpp"
 
@@ -59,9 +60,8 @@ const char* kUsage =
 }
 
 double parse_number(const std::string& text, const std::string& what) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || *end != '\0' || !std::isfinite(v)) usage_error(what + ": '" + text + "' is not a number");
+  double v = 0.0;
+  if (!parse_finite_number(text, v)) usage_error(what + ": '" + text + "' is not a number");
   return v;
 }
 

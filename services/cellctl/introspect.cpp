@@ -25,6 +25,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cell/core/number_text.hpp"
 #include "cell/core/periodic.hpp"
 #include "cell/core/process.hpp"
 #include "cell/introspection/bag.hpp"
@@ -54,10 +55,8 @@ struct Flags {
   double number(const std::string& f, double fallback, double lo, double hi) const {
     auto it = values.find(f);
     if (it == values.end()) return fallback;
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(it->second.c_str(), &end);
-    if (end == it->second.c_str() || *end != '\0' || errno != 0 || !std::isfinite(v) || v < lo || v > hi) {
+    double v = 0.0;
+    if (!parse_finite_number(it->second, v) || v < lo || v > hi) {
       std::ostringstream m;
       m << f << ": '" << it->second << "' is not a number in [" << lo << ", " << hi << "]";
       throw UsageError(m.str());

@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "cell/control/strategy.hpp"
+#include "cell/core/number_text.hpp"
 #include "cell/core/periodic.hpp"
 #include "cell/core/process.hpp"
 #include "cell/dds/participant.hpp"
@@ -78,13 +79,6 @@ struct Options {
   std::exit(2);
 }
 
-bool parse_number(const std::string& text, double& out) {
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtod(text.c_str(), &end);
-  return end != text.c_str() && *end == '\0' && errno == 0 && std::isfinite(out);
-}
-
 Options parse(int argc, char** argv) {
   Options o;
   if (const char* d = std::getenv("CELL_DOMAIN")) o.domain = std::atoi(d);
@@ -96,7 +90,7 @@ Options parse(int argc, char** argv) {
       std::exit(0);
     } else if (a == "--domain" && i + 1 < argc) {
       double d;
-      if (!parse_number(argv[++i], d) || d < 0 || d > 232 || d != std::floor(d))
+      if (!parse_finite_number(argv[++i], d) || d < 0 || d > 232 || d != std::floor(d))
         usage_error(std::string("--domain: '") + argv[i] + "' is not an integer in [0, 232]");
       o.domain = int(d);
     } else if (a == "--profiles" && i + 1 < argc) {
@@ -136,13 +130,13 @@ int cmd_task(const Options& o) {
     if (a == "--csv" && i + 1 < o.rest.size()) {
       csv_path = o.rest[++i];
     } else if (a == "--timeout" && i + 1 < o.rest.size()) {
-      if (!parse_number(o.rest[++i], timeout) || timeout <= 0) usage_error("--timeout: expected seconds > 0");
+      if (!parse_finite_number(o.rest[++i], timeout) || timeout <= 0) usage_error("--timeout: expected seconds > 0");
     } else if (a == "--id" && i + 1 < o.rest.size()) {
-      if (!parse_number(o.rest[++i], v) || v < 1 || v > 4e9 || v != std::floor(v))
+      if (!parse_finite_number(o.rest[++i], v) || v < 1 || v > 4e9 || v != std::floor(v))
         usage_error("--id: expected an integer in [1, 4e9]");
       id = static_cast<uint32_t>(v);
     } else if (auto eq = a.find('='); eq != std::string::npos && eq > 0) {
-      if (!parse_number(a.substr(eq + 1), v)) usage_error("parameter " + a + ": value is not a finite number");
+      if (!parse_finite_number(a.substr(eq + 1), v)) usage_error("parameter " + a + ": value is not a finite number");
       if (eq > 63) usage_error("parameter name too long: " + a.substr(0, eq));
       parameters.emplace_back(a.substr(0, eq), v);
     } else {
@@ -226,7 +220,7 @@ int cmd_task(const Options& o) {
 int cmd_learn(const Options& o) {
   if (o.rest.empty()) usage_error("learn: no task id given");
   double id = 0;
-  if (!parse_number(o.rest[0], id) || id < 1 || id > 4e9 || id != std::floor(id))
+  if (!parse_finite_number(o.rest[0], id) || id < 1 || id > 4e9 || id != std::floor(id))
     usage_error("learn: task id '" + o.rest[0] + "' is not an integer in [1, 4e9]");
   msg::LearnRequest r;
   r.request_id(static_cast<uint64_t>(realtime_ns()));
@@ -235,7 +229,7 @@ int cmd_learn(const Options& o) {
     const std::string& a = o.rest[i];
     const auto eq = a.find('=');
     double v = 0;
-    if (eq == std::string::npos || !parse_number(a.substr(eq + 1), v) || v <= 0)
+    if (eq == std::string::npos || !parse_finite_number(a.substr(eq + 1), v) || v <= 0)
       usage_error("learn: expected force_max=N, torque_max=N*m or min_dt=S with a value > 0, got '" + a + "'");
     const std::string name = a.substr(0, eq);
     if (name == "force_max") r.force_max(v);
@@ -308,7 +302,7 @@ int cmd_state(const Options& o) {
 int cmd_wait_ready(const Options& o) {
   double timeout = 30.0;
   if (o.rest.size() == 2 && o.rest[0] == "--timeout") {
-    if (!parse_number(o.rest[1], timeout) || timeout <= 0) usage_error("--timeout: expected seconds > 0");
+    if (!parse_finite_number(o.rest[1], timeout) || timeout <= 0) usage_error("--timeout: expected seconds > 0");
   } else if (!o.rest.empty()) {
     usage_error("wait-ready: expected [--timeout S]");
   }

@@ -14,6 +14,8 @@
 #include <sstream>
 #include <unsupported/Eigen/Splines>
 
+#include "cell/core/number_text.hpp"
+
 namespace cell::learning {
 
 using Spline1 = Eigen::Spline<double, 1>;
@@ -44,14 +46,6 @@ std::vector<std::string> split(const std::string& line) {
     start = pos + 1;
   }
   return out;
-}
-
-bool parse_number(const std::string& text, double& out) {
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtod(text.c_str(), &end);
-  return !text.empty() && end == text.c_str() + text.size() && errno == 0 &&
-         std::isfinite(out);
 }
 
 std::string sample_name(std::size_t i) { return "sample " + std::to_string(i); }
@@ -229,7 +223,7 @@ ReferenceTrajectory ReferenceTrajectory::load(std::istream& in, const std::strin
         double d = 0.0;
         if (f.size() != 2 || f[0] != "degree")
           throw LearningError(where + "expected 'degree,N', got '" + l + "'");
-        if (!parse_number(f[1], d) || d != std::floor(d) || d < 1 || d > 3)
+        if (!parse_finite_number(f[1], d) || d != std::floor(d) || d < 1 || d > 3)
           throw LearningError(where + "degree: expected an integer in [1, 3], got '" + f[1] +
                               "'");
         degree = int(d);
@@ -239,7 +233,7 @@ ReferenceTrajectory ReferenceTrajectory::load(std::istream& in, const std::strin
       case Expect::span:
         if (f.size() != 3 || f[0] != "span")
           throw LearningError(where + "expected 'span,T0,T_END', got '" + l + "'");
-        if (!parse_number(f[1], t0) || !parse_number(f[2], t_end))
+        if (!parse_finite_number(f[1], t0) || !parse_finite_number(f[2], t_end))
           throw LearningError(where + "span: expected two finite numbers [s], got '" + l + "'");
         if (!(t_end > t0))
           throw LearningError(where + "span: T_END must be after T0, got '" + l + "'");
@@ -256,10 +250,10 @@ ReferenceTrajectory ReferenceTrajectory::load(std::istream& in, const std::strin
           throw LearningError(where + "expected 5 columns (t,x,y,z,theta), got " +
                               std::to_string(f.size()));
         ControlPoint c;
-        if (!parse_number(f[0], c.t))
+        if (!parse_finite_number(f[0], c.t))
           throw LearningError(where + "column t: '" + f[0] + "' is not a finite number");
         for (int v = 0; v < 4; ++v)
-          if (!parse_number(f[std::size_t(v) + 1], c.pose(v)))
+          if (!parse_finite_number(f[std::size_t(v) + 1], c.pose(v)))
             throw LearningError(where + "column " + kVariables[v] + ": '" +
                                 f[std::size_t(v) + 1] + "' is not a finite number");
         if (points.empty() && c.t != t0)

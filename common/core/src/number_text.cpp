@@ -1,0 +1,16 @@
+#include "cell/core/number_text.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace cell {
+
+bool parse_finite_number(const std::string& text, double& out) {
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtod(text.c_str(), &end);
+  return !text.empty() && end == text.c_str() + text.size() && errno == 0 && std::isfinite(out);
+}
+
+}  // namespace cell
