@@ -45,30 +45,33 @@ YAML::Node load_yaml_map(const std::string& path) {
   return root;
 }
 
-// Marks every field of `n` (a value inherited whole) as coming from `file`, unless an
-// older base is already named for it.
-void record_origin(const YAML::Node& n, const std::string& field, const std::string& file,
-                   std::map<std::string, std::string>& origins) {
-  origins.emplace(field, file);
+using Origins = std::map<std::string, std::string>;
+
+// Records `n` (a value taken whole from the base) and each field under it as coming from
+// where the base had it: an older base if `base_origins` says so, else `base_file`.
+void record_inherited(const YAML::Node& n, const std::string& field, const std::string& base_file,
+                      const Origins& base_origins, Origins& origins) {
+  const auto older = base_origins.find(field);
+  origins[field] = older == base_origins.end() ? base_file : older->second;
   if (!n.IsMap()) return;
   for (auto it = n.begin(); it != n.end(); ++it)
-    record_origin(it->second, field + "." + it->first.as<std::string>(), file, origins);
+    record_inherited(it->second, field + "." + it->first.as<std::string>(), base_file, base_origins, origins);
 }
 
-// Merges `over` into a copy of `base`; each of base's fields that `over` does not set is
-// recorded as coming from `base_file`, unless `origins` already names an older base.
+// Merges `over` into a copy of `base`: mappings key by key, anything else replaced. What
+// comes from the base is recorded in `origins`; what `over` sets is its own file's.
 YAML::Node merge(const YAML::Node& base, const YAML::Node& over, const std::string& prefix,
-                 const std::string& base_file, std::map<std::string, std::string>& origins) {
+                 const std::string& base_file, const Origins& base_origins, Origins& origins) {
   YAML::Node out(YAML::NodeType::Map);
   for (auto it = base.begin(); it != base.end(); ++it) {
     const std::string key = it->first.as<std::string>();
     const std::string field = prefix.empty() ? key : prefix + "." + key;
     const YAML::Node mine = over[key];
     if (!mine.IsDefined()) {
-      record_origin(it->second, field, base_file, origins);
+      record_inherited(it->second, field, base_file, base_origins, origins);
       out[key] = it->second;
     } else if (mine.IsMap() && it->second.IsMap()) {
-      out[key] = merge(it->second, mine, field, base_file, origins);
+      out[key] = merge(it->second, mine, field, base_file, base_origins, origins);
     } else {
       out[key] = mine;
     }
@@ -81,8 +84,7 @@ YAML::Node merge(const YAML::Node& base, const YAML::Node& over, const std::stri
 }
 
 // Loads `path` with its base chain; `chain` holds the files being loaded, to stop a loop.
-YAML::Node load_with_bases(const std::string& path, std::vector<std::string>& chain,
-                           std::map<std::string, std::string>& origins) {
+YAML::Node load_with_bases(const std::string& path, std::vector<std::string>& chain, Origins& origins) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const std::string canonical = fs::weakly_canonical(path, ec).string();
@@ -96,34 +98,11 @@ YAML::Node load_with_bases(const std::string& path, std::vector<std::string>& ch
     throw ConfigError(path + ": base: expected the path of another configuration file");
   fs::path base_path = base.Scalar();
   if (base_path.is_relative()) base_path = fs::path(path).parent_path() / base_path;
-  std::map<std::string, std::string> base_origins;
+  Origins base_origins;
   const YAML::Node base_root = load_with_bases(base_path.string(), chain, base_origins);
-  // what the base inherited keeps its own origin; the base's own fields are the base's
-  for (const auto& [field, file] : base_origins) origins.emplace(field, file);
   YAML::Node mine = YAML::Clone(root);
   mine.remove("base");
-  YAML::Node merged = merge(base_root, mine, "", base_path.string(), origins);
-  // a field this file sets is this file's, whatever the base had recorded under it
-  for (auto it = origins.begin(); it != origins.end();) {
-    bool overridden = false;
-    // walk with reset(): assigning a YAML::Node would overwrite the node it refers to
-    YAML::Node n;
-    n.reset(mine);
-    std::string rest = it->first;
-    for (;;) {
-      const auto dot = rest.find('.');
-      const std::string key = rest.substr(0, dot);
-      if (!n.IsMap() || !static_cast<const YAML::Node&>(n)[key].IsDefined()) break;
-      n.reset(static_cast<const YAML::Node&>(n)[key]);
-      if (dot == std::string::npos || !n.IsMap()) {
-        overridden = true;
-        break;
-      }
-      rest = rest.substr(dot + 1);
-    }
-    it = overridden ? origins.erase(it) : std::next(it);
-  }
-  return merged;
+  return merge(base_root, mine, "", base_path.string(), base_origins, origins);
 }
 
 }  // namespace
