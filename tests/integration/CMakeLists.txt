@@ -1,33 +1,40 @@
 # Multi-process tests: the real service executables on a private DDS domain.
-add_executable(integration_phase1 test_phase1_processes.cpp)
-target_include_directories(integration_phase1 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(integration_phase1 PRIVATE cell::dds GTest::gtest_main cell::warnings)
-target_compile_definitions(integration_phase1 PRIVATE
-  CELL_SERVICES_DIR="${CMAKE_BINARY_DIR}/services"
-  CELL_CONFIG_FILE="${PROJECT_SOURCE_DIR}/deploy/config/cell-sim.yaml"
-  CELL_TEST_LOG_DIR="${CMAKE_BINARY_DIR}/test-logs")
-add_dependencies(integration_phase1 cell-sim cell-sensor cell-motion cell-force)
-# One test at a time: each starts four 1 kHz processes on a 2-core machine.
-gtest_discover_tests(integration_phase1 PROPERTIES RUN_SERIAL TRUE TIMEOUT 180 LABELS integration)
+#
+# cell_integration_test(NAME SOURCES files... LIBS targets... SERVICES targets...
+#                       [SERIAL] [TIMEOUT s]): a test executable that knows where the
+# services (built before it), the example configurations and the services' logs are.
+# SERIAL: one test at a time, each starts several 1 kHz processes on a 2-core machine.
+function(cell_integration_test name)
+  cmake_parse_arguments(T "SERIAL" "TIMEOUT" "SOURCES;LIBS;SERVICES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    CELL_SERVICES_DIR="${CMAKE_BINARY_DIR}/services"
+    CELL_CONFIG_FILE="${PROJECT_SOURCE_DIR}/deploy/config/cell-sim.yaml"
+    CELL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config"
+    CELL_TEST_LOG_DIR="${CMAKE_BINARY_DIR}/test-logs")
+  add_dependencies(${name} ${T_SERVICES})
+  set(properties LABELS integration)
+  if(T_SERIAL)
+    list(APPEND properties RUN_SERIAL TRUE)
+  endif()
+  if(T_TIMEOUT)
+    list(APPEND properties TIMEOUT ${T_TIMEOUT})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES ${properties})
+endfunction()
 
-add_executable(integration_service_config test_service_config.cpp)
-target_link_libraries(integration_service_config PRIVATE GTest::gtest_main cell::warnings)
-target_compile_definitions(integration_service_config PRIVATE
-  CELL_SERVICES_DIR="${CMAKE_BINARY_DIR}/services"
-  CELL_CONFIG_FILE="${PROJECT_SOURCE_DIR}/deploy/config/cell-sim.yaml"
-  CELL_TEST_LOG_DIR="${CMAKE_BINARY_DIR}/test-logs")
-add_dependencies(integration_service_config cell-sim cell-sensor cell-motion cell-force)
-gtest_discover_tests(integration_service_config PROPERTIES LABELS integration)
+set(cell_services cell-sim cell-sensor cell-motion cell-force)
 
-add_executable(integration_learning test_learning_processes.cpp)
-target_include_directories(integration_learning PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(integration_learning PRIVATE cell::dds cell::learning GTest::gtest_main cell::warnings)
-target_compile_definitions(integration_learning PRIVATE
-  CELL_SERVICES_DIR="${CMAKE_BINARY_DIR}/services"
-  CELL_CONFIG_FILE="${PROJECT_SOURCE_DIR}/deploy/config/cell-sim.yaml"
-  CELL_TEST_LOG_DIR="${CMAKE_BINARY_DIR}/test-logs")
-add_dependencies(integration_learning cell-sim cell-sensor cell-motion cell-force cell-learn)
-gtest_discover_tests(integration_learning PROPERTIES RUN_SERIAL TRUE TIMEOUT 180 LABELS integration)
+cell_integration_test(integration_phase1 SOURCES test_phase1_processes.cpp
+  LIBS cell::dds cell::warnings SERVICES ${cell_services} SERIAL TIMEOUT 180)
+cell_integration_test(integration_service_config SOURCES test_service_config.cpp
+  LIBS cell::warnings SERVICES ${cell_services})
+cell_integration_test(integration_learning SOURCES test_learning_processes.cpp
+  LIBS cell::dds cell::learning cell::warnings SERVICES ${cell_services} cell-learn SERIAL TIMEOUT 180)
+cell_integration_test(integration_phase2 SOURCES test_phase2_processes.cpp
+  LIBS cell::dds cell::evaluation cell::warnings SERVICES ${cell_services} SERIAL TIMEOUT 300)
 
 # cellctl: topics, echo, rate, record/play on a private domain. The probe type is defined
 # only here (test-only IDL), so cellctl can decode it only from the wire.
@@ -44,27 +51,11 @@ add_custom_command(
   COMMAND ${FASTDDSGEN} -cs -typeobject -replace -d ${cellctl_probe_dir} ${cellctl_probe_dir}/cellctl_probe.idl
   DEPENDS ${cellctl_probe_dir}/cellctl_probe.idl VERBATIM)
 find_package(SQLite3 REQUIRED)
-add_executable(integration_cellctl test_cellctl.cpp ${cellctl_probe_dir}/cellctl_probe.cxx
-  ${cellctl_probe_dir}/cellctl_probePubSubTypes.cxx ${cellctl_probe_dir}/cellctl_probeTypeObject.cxx)
-target_include_directories(integration_cellctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+cell_integration_test(integration_cellctl
+  SOURCES test_cellctl.cpp ${cellctl_probe_dir}/cellctl_probe.cxx
+          ${cellctl_probe_dir}/cellctl_probePubSubTypes.cxx ${cellctl_probe_dir}/cellctl_probeTypeObject.cxx
+  LIBS cell::dds SQLite::SQLite3 SERVICES cellctl cell-sim cell-sensor cell-motion SERIAL TIMEOUT 120)
 target_include_directories(integration_cellctl SYSTEM PRIVATE ${cellctl_probe_dir})
-target_link_libraries(integration_cellctl PRIVATE cell::dds SQLite::SQLite3 GTest::gtest_main)
 # our warnings on the test itself, not on the generated probe code
 set_source_files_properties(test_cellctl.cpp PROPERTIES
   COMPILE_OPTIONS "-Wall;-Wextra;-Wpedantic;-Wshadow;-Wnon-virtual-dtor;-Wconversion;-Wno-sign-conversion")
-target_compile_definitions(integration_cellctl PRIVATE
-  CELL_SERVICES_DIR="${CMAKE_BINARY_DIR}/services"
-  CELL_CONFIG_FILE="${PROJECT_SOURCE_DIR}/deploy/config/cell-sim.yaml"
-  CELL_TEST_LOG_DIR="${CMAKE_BINARY_DIR}/test-logs")
-add_dependencies(integration_cellctl cellctl cell-sim cell-sensor cell-motion)
-gtest_discover_tests(integration_cellctl PROPERTIES RUN_SERIAL TRUE TIMEOUT 120 LABELS integration)
-
-add_executable(integration_phase2 test_phase2_processes.cpp)
-target_include_directories(integration_phase2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(integration_phase2 PRIVATE cell::dds cell::evaluation GTest::gtest_main cell::warnings)
-target_compile_definitions(integration_phase2 PRIVATE
-  CELL_SERVICES_DIR="${CMAKE_BINARY_DIR}/services"
-  CELL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config"
-  CELL_TEST_LOG_DIR="${CMAKE_BINARY_DIR}/test-logs")
-add_dependencies(integration_phase2 cell-sim cell-sensor cell-motion cell-force)
-gtest_discover_tests(integration_phase2 PROPERTIES RUN_SERIAL TRUE TIMEOUT 300 LABELS integration)
