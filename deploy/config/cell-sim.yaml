@@ -46,6 +46,14 @@ motion:
   max_angular_speed: 3.0             # [rad/s]
   pose_linear_speed: 0.05
   pose_angular_speed: 0.5
+  # The servo's cycles are locked to the phase of the command stream: a command arriving
+  # within [-early, +late] of its slot is applied at once, an earlier one waits for the slot,
+  # without one the cycle runs at the slot's end; so the set-point period stays within
+  # 1 ms -/+ (early + late). Narrower windows steady the set-point stream and make more
+  # commands wait a slot (README, Performance); 0 and 0: a strictly fixed-rate servo, for an
+  # arm that needs one.
+  phase_window_early: 0.0002         # [s] 0 .. half a period
+  phase_window_late: 0.0005          # [s] 0 .. half a period
   workspace:
     r_min: 0.15
     r_max: 0.79

@@ -16,6 +16,7 @@
 #include "cell/dds/participant.hpp"
 #include "cell/dds/topics.hpp"
 #include "cell/drivers/drivers.hpp"
+#include "cell/motion/cycle_pacer.hpp"
 #include "cell/motion/servo.hpp"
 #include "cellPubSubTypes.h"
 
@@ -64,9 +65,11 @@ class CommandMailbox : public eprosima::fastdds::dds::DataReaderListener {
  public:
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     eprosima::fastdds::dds::SampleInfo info;
+    const int64_t now = monotonic_ns();
     std::unique_lock<std::mutex> lock(mutex_);
     while (reader->take_next_sample(&incoming_, &info) == cell::dds::kOk) {
       if (!info.valid_data) continue;
+      newest_arrival_ns_ = now;
       ring_[(head_ + size_) % kCapacity] = incoming_;
       if (size_ < kCapacity) ++size_;
       else head_ = (head_ + 1) % kCapacity;
@@ -74,11 +77,13 @@ class CommandMailbox : public eprosima::fastdds::dds::DataReaderListener {
     lock.unlock();
     ready_.notify_one();
   }
-  /// Waits until a command is there or until `deadline_ns` (CLOCK_MONOTONIC).
-  void wait_until(int64_t deadline_ns) {
+  /// Waits until a command that arrived after `after_ns` is there, or until `deadline_ns`
+  /// (CLOCK_MONOTONIC). Returns when the newest waiting command arrived, -1 if none waits.
+  int64_t wait_for_arrival_after(int64_t after_ns, int64_t deadline_ns) {
     std::unique_lock<std::mutex> lock(mutex_);
     const auto deadline = std::chrono::steady_clock::time_point(std::chrono::nanoseconds(deadline_ns));
-    ready_.wait_until(lock, deadline, [this] { return size_ > 0; });
+    ready_.wait_until(lock, deadline, [&] { return size_ > 0 && newest_arrival_ns_ > after_ns; });
+    return size_ > 0 ? newest_arrival_ns_ : -1;
   }
   bool pop(msg::MotionCommand& out) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -96,6 +101,7 @@ class CommandMailbox : public eprosima::fastdds::dds::DataReaderListener {
   std::array<msg::MotionCommand, kCapacity> ring_;
   msg::MotionCommand incoming_;
   size_t head_ = 0, size_ = 0;
+  int64_t newest_arrival_ns_ = -1;
 };
 
 int run(const ServiceArgs& args) {
@@ -105,6 +111,7 @@ int run(const ServiceArgs& args) {
   robot.finish();
   ConfigNode section = root.section("motion");
   const motion::ServoConfig servo_config = motion::servo_config_from_config(section);
+  const motion::CyclePacerConfig pacer_config = motion::cycle_pacer_config_from_config(section, servo_config.period);
   // before the participant, so that the DDS threads inherit the scheduling and affinity
   apply_realtime_or_throw(realtime_options_from_config(section));
 
@@ -120,7 +127,9 @@ int run(const ServiceArgs& args) {
 
   motion::Servo servo(kinematics, servo_config);
   log_info("driver " + arm->description() + ", servo at " + std::to_string(int(1.0 / servo_config.period)) +
-           " Hz, command timeout " + std::to_string(servo_config.command_timeout * 1e3) + " ms");
+           " Hz locked to the command stream's phase (window -" + std::to_string(pacer_config.early_ns / 1000) +
+           "/+" + std::to_string(pacer_config.late_ns / 1000) + " us), command timeout " +
+           std::to_string(servo_config.command_timeout * 1e3) + " ms");
   notify_ready("servoing");
 
   msg::MotionCommand command;
@@ -129,20 +138,26 @@ int run(const ServiceArgs& args) {
   uint64_t seq = 0;
   std::string last_reason;
   motion::Mode last_mode = servo.mode();
-  // A cycle runs as soon as a command arrives (the command was computed from a wrench
-  // measured moments ago: waiting for a free-running tick would add up to one period),
-  // and otherwise one period after the previous cycle, so that holding, timeouts and
-  // the state stream go on without commands.
-  const int64_t period_ns = static_cast<int64_t>(servo_config.period * 1e9);
-  int64_t next_cycle_ns = monotonic_ns() + period_ns;
+  // The servo cycles on a grid locked to the command stream's phase (CyclePacer): a command
+  // on time is applied at its arrival, and the set-point stream's period stays within the
+  // configured window, also without commands (holding, timeouts and the state stream).
+  motion::CyclePacer pacer(pacer_config, monotonic_ns());
 
   while (!stop_requested()) {
-    const int64_t wait_ns = next_cycle_ns - monotonic_ns();
-    if (wait_ns > 0) mailbox.wait_until(next_cycle_ns);
+    int64_t arrival = mailbox.wait_for_arrival_after(-1, pacer.closes_ns());
+    while (arrival >= 0) {  // a command waits: until it is due, or a newer one is sooner
+      const int64_t newer = mailbox.wait_for_arrival_after(arrival, pacer.due_ns(arrival));
+      if (newer == arrival) break;
+      arrival = newer;
+    }
     notify_watchdog();
     const int64_t now = monotonic_ns();
     if (arm->read_state(arm_state)) servo.on_joint_state(arm_state.q, arm_state.qd, now);
-    while (mailbox.pop(command)) servo.on_command(from_msg(command), now);
+    bool applied = false;
+    while (mailbox.pop(command)) {
+      servo.on_command(from_msg(command), now);
+      applied = true;
+    }
     const motion::SetPoint sp = servo.cycle(now);
     if (sp.valid) arm->write_setpoint(sp.q, sp.qd);
 
@@ -169,7 +184,7 @@ int run(const ServiceArgs& args) {
     state.answered_wrench_seq(servo.answered_wrench_seq());
     if (servo.applied_new_command()) state.command_applied_ns(realtime_ns());
     state_writer.write(state);
-    next_cycle_ns = now + period_ns;
+    pacer.cycle_done(monotonic_ns(), !applied ? -1 : arrival >= 0 ? arrival : now);
   }
   notify_stopping();
   log_info("stopping (the arm holds its last set-point)");

@@ -14,6 +14,7 @@ cell_unit_test(unit_scara           kinematics/test_scara.cpp           cell::ki
 cell_unit_test(unit_control         control/test_control.cpp            cell::control)
 cell_unit_test(unit_wrench_pipeline sensing/test_wrench_pipeline.cpp    cell::sensing)
 cell_unit_test(unit_servo           motion/test_servo.cpp               cell::motion)
+cell_unit_test(unit_cycle_pacer     motion/test_cycle_pacer.cpp         cell::motion)
 cell_unit_test(unit_sensor_frame    calibration/test_sensor_frame.cpp   cell::calibration)
 target_compile_definitions(unit_sensor_frame PRIVATE
   CELL_CALIBRATE_BIN="$<TARGET_FILE:cell-calibrate>"

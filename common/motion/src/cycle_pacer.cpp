@@ -1,0 +1,65 @@
+#include "cell/motion/cycle_pacer.hpp"
+
+#include <algorithm>
+
+namespace cell::motion {
+
+CyclePacerConfig cycle_pacer_config_from_config(const ConfigNode& s, double period_s) {
+  CyclePacerConfig c;
+  c.period_ns = static_cast<int64_t>(period_s * 1e9);
+  const double half = 0.5 * period_s;
+  c.early_ns = static_cast<int64_t>(s.number_or("phase_window_early", 0.2 * period_s, 0.0, half) * 1e9);
+  c.late_ns = static_cast<int64_t>(s.number_or("phase_window_late", half, 0.0, half) * 1e9);
+  return c;
+}
+
+CyclePacer::CyclePacer(const CyclePacerConfig& config, int64_t now_ns)
+    : config_(config), grid_ns_(now_ns + config.period_ns - config.late_ns) {}
+
+int64_t CyclePacer::due_ns(int64_t arrival_ns) const {
+  if (!locked_) return arrival_ns;
+  if (arrival_ns >= opens_ns()) return std::min(arrival_ns, closes_ns());
+  // Before the opening: early for this slot, it waits for the opening; late for the previous
+  // slot, it waits in this window for this slot's own command. (Run at the opening, it
+  // would leave this slot's command to arrive after the cycle, to wait for the next
+  // opening, and so on: every command one slot late, for good.)
+  if (arrival_ns - grid_ns_ >= -config_.period_ns / 2) return opens_ns();
+  return closes_ns();
+}
+
+void CyclePacer::cycle_done(int64_t now_ns, int64_t arrival_ns) {
+  advance(arrival_ns);
+  // a cycle that ran more than a period late (the machine stalled) does not leave a backlog
+  // of cycles to run back to back: the grid skips ahead, as PeriodicTimer does
+  if (closes_ns() < now_ns) {
+    const int64_t behind = now_ns - closes_ns();
+    grid_ns_ += (behind / config_.period_ns + 1) * config_.period_ns;
+    ++skipped_;
+  }
+}
+
+void CyclePacer::advance(int64_t arrival_ns) {
+  const int64_t p = config_.period_ns;
+  if (arrival_ns < 0) {
+    if (++cycles_without_command_ >= config_.unlock_after) locked_ = false;
+    grid_ns_ += p;
+    return;
+  }
+  cycles_without_command_ = 0;
+  if (!locked_) {
+    // lock on this command: it ran at its arrival, which becomes the grid's phase
+    locked_ = true;
+    last_offset_ns_ = 0;
+    grid_ns_ = arrival_ns + p;
+    return;
+  }
+  // the offset from the nearest grid point: a command that missed its window and waited for
+  // this one was late for the previous one, not early for this one
+  int64_t offset = (arrival_ns - grid_ns_) % p;
+  if (offset >= p / 2) offset -= p;
+  if (offset < -p / 2) offset += p;
+  last_offset_ns_ = offset;
+  grid_ns_ += p + (offset > 0 ? config_.slew_ns : offset < 0 ? -config_.slew_ns : 0);
+}
+
+}  // namespace cell::motion
