@@ -32,14 +32,17 @@ void print(const TaskResult& r, double offset_mm) {
               r.peak_force(2), r.final_pose(2), r.time / r.wall_time, r.reason.c_str());
 }
 
-TaskResult insert(const std::string& strategy, double offset_mm, uint64_t seed = kSeed, Trace* trace = nullptr) {
-  InProcessCell& c = shared_cell();
+TaskResult insert_in(InProcessCell& c, const std::string& strategy, double offset_mm, uint64_t seed, Trace* trace) {
   c.reset(seed);
   const TaskResult move = c.move_to(Pose(kPinsX + offset_mm * 1e-3, kPinsY, kStartZ, 0.0), 0.05);
   EXPECT_TRUE(move.succeeded()) << move.reason;
   const TaskResult r = c.run_task(strategy, {{"seat_z", kSeatZ}}, 90.0, trace);
   print(r, offset_mm);
   return r;
+}
+
+TaskResult insert(const std::string& strategy, double offset_mm, uint64_t seed = kSeed, Trace* trace = nullptr) {
+  return insert_in(shared_cell(), strategy, offset_mm, seed, trace);
 }
 
 /// The largest Fz while the plug was still more than 1 mm above the seat: the snap-in.
@@ -135,4 +138,17 @@ TEST(InProcessCell, SameSeedSameRunBitForBit) {
   insert("active-compliance", 2.0, 12, &c);
   const std::size_t n = std::min(a.size(), c.size());
   EXPECT_FALSE(n == a.size() && n == c.size() && std::memcmp(a.data(), c.data(), n * sizeof(TraceRow)) == 0);
+}
+
+TEST(InProcessCell, ACellResetAfterARunRunsAsANewOne) {
+  // cell-eval resets one cell per thread between trials instead of building a new one
+  Trace reused, fresh;
+  insert("guarded", 4.0, 3, nullptr);  // leaves the shared cell after a jam, contacts and all
+  const TaskResult a = insert("active-compliance", 2.0, 11, &reused);
+  InProcessCell new_cell(config_path());
+  const TaskResult b = insert_in(new_cell, "active-compliance", 2.0, 11, &fresh);
+  ASSERT_EQ(reused.size(), fresh.size());
+  EXPECT_EQ(std::memcmp(reused.data(), fresh.data(), reused.size() * sizeof(TraceRow)), 0);
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.final_pose, b.final_pose);
 }

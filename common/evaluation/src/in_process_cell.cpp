@@ -52,10 +52,16 @@ void InProcessCell::reset_pose(uint64_t seed, const Pose& start) {
 }
 
 void InProcessCell::reset_joints(uint64_t seed, const Joints& q) {
-  sim::SimConfig sc = config_.sim;
-  sc.seed = seed;
-  sc.initial_joints = q;
-  sim_ = std::make_unique<sim::CellSim>(scene_, sc);  // a fresh mjData and noise generator
+  // the simulator of the previous trial is reset rather than rebuilt (a new mjData is a
+  // large allocation and clearing); the state is the same (test_in_process_cell)
+  if (sim_) {
+    sim_->reset(q, seed);
+  } else {
+    sim::SimConfig sc = config_.sim;
+    sc.seed = seed;
+    sc.initial_joints = q;
+    sim_ = std::make_unique<sim::CellSim>(scene_, sc);
+  }
   pipeline_ = std::make_unique<sensing::WrenchPipeline>(config_.sensor);
   servo_ = std::make_unique<motion::Servo>(kinematics_, config_.motion);
   wrench_ = sensing::Processed{};

@@ -155,6 +155,12 @@ void CellSim::reset(const Vec4& q) {
   for (int w = 0; w < mjNWARNING; ++w) data_->warning[w].number = 0;
 }
 
+void CellSim::reset(const Vec4& q, uint64_t seed) {
+  rng_.seed(seed);
+  unit_noise_.reset();  // it keeps the second of each pair of normal draws
+  reset(q);
+}
+
 void CellSim::set_joint_setpoint(const Vec4& q, const Vec4& qd) {
   if (!q.allFinite() || !qd.allFinite()) throw SimError("joint set-point is not finite");
   // feed-forward velocity folded into the position target: kp (q* + kv/kp qd* - q) - kv qd

@@ -108,12 +108,20 @@ int prefilter(const mjModel* m, mjData* d, int g1, int g2) {
   const int ct1 = m->geom_contype[g1], ca1 = m->geom_conaffinity[g1];
   const int ct2 = m->geom_contype[g2], ca2 = m->geom_conaffinity[g2];
   if (!((ct1 & ca2) || (ct2 & ca1))) return 1;
-  mjtNum e1[3], e2[3];
-  if (!half_extents(m, d, g1, e1) || !half_extents(m, d, g2, e2)) return 0;
   // a contact is made within the larger of the two margins (MuJoCo's rule for geom pairs)
   const mjtNum margin = std::fmax(m->geom_margin[g1], m->geom_margin[g2]);
   const mjtNum* p1 = d->geom_xpos + 3 * g1;
   const mjtNum* p2 = d->geom_xpos + 3 * g2;
+  // MuJoCo's bounding-sphere test, which it would do next anyway, is the cheapest: most
+  // candidates end here (rbound 0: a plane or height field, unbounded)
+  const mjtNum r1 = m->geom_rbound[g1], r2 = m->geom_rbound[g2];
+  if (r1 > 0 && r2 > 0) {
+    const mjtNum dx = p1[0] - p2[0], dy = p1[1] - p2[1], dz = p1[2] - p2[2];
+    const mjtNum reach = r1 + r2 + margin;
+    if (dx * dx + dy * dy + dz * dz > reach * reach) return 1;
+  }
+  mjtNum e1[3], e2[3];
+  if (!half_extents(m, d, g1, e1) || !half_extents(m, d, g2, e2)) return 0;
   for (int i = 0; i < 3; ++i)
     if (std::abs(p1[i] - p2[i]) > e1[i] + e2[i] + margin) return 1;
   // world-aligned boxes of tilted, long parts overlap often: their own boxes are tighter

@@ -80,6 +80,9 @@ class CellSim {
 
   /// Back to the initial state with the robot at `q` (joints), servo holding `q`.
   void reset(const Vec4& q);
+  /// The same, and the sensor noise restarts from `seed`: the state is then the one a new
+  /// CellSim with that seed and `q` would have, without allocating a new mjData.
+  void reset(const Vec4& q, uint64_t seed);
   /// Servo set-point for the arm's joint position controllers.
   void set_joint_setpoint(const Vec4& q, const Vec4& qd);
   /// Advances one tick (tick_period / timestep physics steps).
