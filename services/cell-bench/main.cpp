@@ -23,6 +23,9 @@
 //      and, at the same time, cyclictest under that load (for the record);
 // and once per run the machine's wake-up jitter at 1 kHz with cyclictest (rt-tests), idle.
 // Every figure is printed with its ratio to its floor; --json prints them as one object.
+// With --rounds N all of it is repeated N times and each figure is the median over the
+// rounds (each ratio the median of the rounds' ratios to their own floors): one round on a
+// shared VM can be a coin flip.
 //
 // Each transport runs in a forked child (Fast DDS loads XML profiles once per process, so
 // two profile files with the same names cannot be used by one process); the parent never
@@ -87,6 +90,9 @@ const char* kUsage =
     "  --png FILE            latency histogram (needs /usr/bin/python3 with matplotlib)\n"
     "  --plotter FILE        the plotting helper (default scripts/bench_plot.py)\n"
     "  --no-loaded-cyclictest  do not run cyclictest alongside the cell\n"
+    "  --rounds N            repeat the whole measurement N times (1..99, default 1) and report\n"
+    "                        each figure's median over the rounds (odd N: a target is met when\n"
+    "                        it is met in most rounds); rounds in OUT/round-K/\n"
     "  --json                print every figure as one JSON object on stdout (table on stderr)\n"
     "exit code: 0 measured (targets met or not), 1 measurement failed, 2 usage";
 
@@ -117,6 +123,23 @@ Figures read_figures(const std::string& path) {
   std::string k, v;
   while (in >> k >> v) f.emplace_back(k, std::strtod(v.c_str(), nullptr));
   return f;
+}
+
+/// Figure by figure, the median over `rounds` (the lower one for an even count), in the first
+/// round's order; a figure missing from a round is left out of that round's values.
+Figures median_figures(const std::vector<Figures>& rounds) {
+  Figures out;
+  if (rounds.empty()) return out;
+  for (const auto& [key, unused] : rounds.front()) {
+    std::vector<double> v;
+    for (const auto& r : rounds) {
+      const double x = get(r, key);
+      if (!std::isnan(x)) v.push_back(x);
+    }
+    std::sort(v.begin(), v.end());
+    out.emplace_back(key, v.empty() ? NAN : v[(v.size() - 1) / 2]);
+  }
+  return out;
 }
 
 struct Stats {
@@ -242,6 +265,31 @@ Cyclictest parse_cyclictest(const std::string& path) {
   c.ok = c.lateness.n > 0;
   if (!c.ok) c.error = "no histogram in " + path;
   return c;
+}
+
+/// Field by field, the median (the lower one for an even count) of the rounds that measured.
+Cyclictest median_cyclictest(const std::vector<Cyclictest>& rounds) {
+  std::vector<const Cyclictest*> ok;
+  for (const auto& c : rounds)
+    if (c.ok) ok.push_back(&c);
+  if (ok.empty()) return rounds.empty() ? Cyclictest{} : rounds.front();
+  auto median = [&](auto field) {
+    std::vector<double> v;
+    for (const Cyclictest* c : ok) v.push_back(double(field(*c)));
+    std::sort(v.begin(), v.end());
+    return v[(v.size() - 1) / 2];
+  };
+  Cyclictest m = *ok.front();
+  m.lateness.n = size_t(median([](const Cyclictest& c) { return c.lateness.n; }));
+  m.lateness.p50 = median([](const Cyclictest& c) { return c.lateness.p50; });
+  m.lateness.p90 = median([](const Cyclictest& c) { return c.lateness.p90; });
+  m.lateness.p99 = median([](const Cyclictest& c) { return c.lateness.p99; });
+  m.lateness.p999 = median([](const Cyclictest& c) { return c.lateness.p999; });
+  m.lateness.max = median([](const Cyclictest& c) { return c.lateness.max; });
+  m.lateness.mean = median([](const Cyclictest& c) { return c.lateness.mean; });
+  m.late_1ms = uint64_t(median([](const Cyclictest& c) { return c.late_1ms; }));
+  m.overflows = uint64_t(median([](const Cyclictest& c) { return c.overflows; }));
+  return m;
 }
 
 std::vector<std::string> cyclictest_args(const std::string& exe, long loops) {
@@ -997,6 +1045,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> transports = {"shm", "udp"};
   long cyclictest_loops = 10000;
   bool json = false;
+  int rounds = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> const char* {
@@ -1041,6 +1090,8 @@ int main(int argc, char** argv) {
       plotter = fs::absolute(value()).string();
     } else if (a == "--no-loaded-cyclictest") {
       base.loaded_cyclictest = false;
+    } else if (a == "--rounds") {
+      rounds = int(parse_count(a, value(), 1, 99));
     } else if (a == "--json") {
       json = true;
     } else {
@@ -1067,79 +1118,97 @@ int main(int argc, char** argv) {
   }
   std::ostream& table_out = json ? std::cerr : std::cout;
 
-  // the jitter floor: cyclictest at 1 kHz on the idle machine
+  // Each round: the jitter floor (cyclictest at 1 kHz on the idle machine), then each
+  // transport in a forked child (no DDS in this process, so fork is safe).
   base.cyclictest = find_in_path("cyclictest");
-  Cyclictest idle;
-  if (base.cyclictest.empty()) {
-    idle.error = "cyclictest not installed (Debian package rt-tests): jitter floor and its ratios skipped";
-    std::cerr << "cell-bench: " << idle.error << std::endl;
-  } else {
-    std::cerr << "cell-bench: cyclictest, " << cyclictest_loops << " wake-ups at 1 kHz" << std::endl;
-    const std::string log = base.out_dir + "/cyclictest-idle.log";
-    fs::remove(log, ec);
-    cell::ChildProcess c("cyclictest", cyclictest_args(base.cyclictest, cyclictest_loops), {}, log);
-    c.wait();
-    if (stop_requested()) return 1;
-    idle = parse_cyclictest(log);
-    if (!idle.ok) std::cerr << "cell-bench: cyclictest: " << idle.error << std::endl;
-  }
-  base.cyclictest_p99_us = idle.ok ? idle.lateness.p99 : NAN;
+  if (base.cyclictest.empty())
+    std::cerr << "cell-bench: cyclictest not installed (Debian package rt-tests): jitter floor and its ratios skipped"
+              << std::endl;
+  std::vector<Cyclictest> idle_rounds;
+  std::map<std::string, std::vector<Figures>> transport_rounds;
+  int rc = 0;
+  for (int round = 1; round <= rounds; ++round) {
+    TransportOptions round_base = base;
+    if (rounds > 1) {
+      round_base.out_dir = base.out_dir + "/round-" + std::to_string(round);
+      fs::create_directories(round_base.out_dir, ec);
+      std::cerr << "cell-bench: round " << round << " of " << rounds << std::endl;
+    }
+    Cyclictest idle;
+    if (base.cyclictest.empty()) {
+      idle.error = "cyclictest not installed (Debian package rt-tests): jitter floor and its ratios skipped";
+    } else {
+      std::cerr << "cell-bench: cyclictest, " << cyclictest_loops << " wake-ups at 1 kHz" << std::endl;
+      const std::string log = round_base.out_dir + "/cyclictest-idle.log";
+      fs::remove(log, ec);
+      cell::ChildProcess c("cyclictest", cyclictest_args(base.cyclictest, cyclictest_loops), {}, log);
+      c.wait();
+      if (stop_requested()) return 1;
+      idle = parse_cyclictest(log);
+      if (!idle.ok) std::cerr << "cell-bench: cyclictest: " << idle.error << std::endl;
+    }
+    idle_rounds.push_back(idle);
+    round_base.cyclictest_p99_us = idle.ok ? idle.lateness.p99 : NAN;
 
-  // each transport in a forked child (no DDS in this process, so fork is safe)
+    for (const auto& t : transports) {
+      TransportOptions o = round_base;
+      o.name = t;
+      if (t == "udp") {
+        o.profiles = round_base.out_dir + "/profiles-udp-loopback.xml";
+        std::ofstream(o.profiles) << udp_profiles(read_text(base.profiles));
+      }
+      const std::string figures = round_base.out_dir + "/" + t + ".figures";
+      fs::remove(figures, ec);
+      const pid_t parent = getpid();
+      const pid_t pid = fork();
+      if (pid < 0) {
+        std::cerr << "cell-bench: fork failed" << std::endl;
+        return 1;
+      }
+      if (pid == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (getppid() != parent) _exit(1);
+        int code = 1;
+        try {
+          code = run_transport(o);
+        } catch (const std::exception& e) {
+          std::cerr << "cell-bench [" << t << "] " << e.what() << std::endl;
+        }
+        std::cout.flush();
+        std::cerr.flush();
+        _exit(code);  // no static destructors of the parent's copy
+      }
+      int st = 0;
+      while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+      }
+      if (stop_requested()) {
+        std::cerr << "cell-bench: interrupted" << std::endl;
+        return 1;
+      }
+      if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0)) rc = 1;
+      if (fs::exists(figures)) transport_rounds[t].push_back(read_figures(figures));
+    }
+  }
   std::map<std::string, Figures> runs;
   std::vector<std::string> done;
-  int rc = 0;
   for (const auto& t : transports) {
-    TransportOptions o = base;
-    o.name = t;
-    if (t == "udp") {
-      o.profiles = base.out_dir + "/profiles-udp-loopback.xml";
-      std::ofstream(o.profiles) << udp_profiles(read_text(base.profiles));
-    }
-    const std::string figures = base.out_dir + "/" + t + ".figures";
-    fs::remove(figures, ec);
-    const pid_t parent = getpid();
-    const pid_t pid = fork();
-    if (pid < 0) {
-      std::cerr << "cell-bench: fork failed" << std::endl;
-      return 1;
-    }
-    if (pid == 0) {
-      prctl(PR_SET_PDEATHSIG, SIGTERM);
-      if (getppid() != parent) _exit(1);
-      int code = 1;
-      try {
-        code = run_transport(o);
-      } catch (const std::exception& e) {
-        std::cerr << "cell-bench [" << t << "] " << e.what() << std::endl;
-      }
-      std::cout.flush();
-      std::cerr.flush();
-      _exit(code);  // no static destructors of the parent's copy
-    }
-    int st = 0;
-    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
-    }
-    if (stop_requested()) {
-      std::cerr << "cell-bench: interrupted" << std::endl;
-      return 1;
-    }
-    if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0)) rc = 1;
-    if (fs::exists(figures)) {
-      runs[t] = read_figures(figures);
-      done.push_back(t);
-    }
+    if (transport_rounds[t].empty()) continue;
+    runs[t] = median_figures(transport_rounds[t]);
+    done.push_back(t);
   }
+  const Cyclictest idle = median_cyclictest(idle_rounds);
   if (done.empty()) {
     std::cerr << "cell-bench: no transport measured" << std::endl;
     return 1;
   }
 
-  const std::string machine = machine_description();
+  const std::string machine =
+      machine_description() + (rounds > 1 ? "; median of " + std::to_string(rounds) + " rounds" : "");
   print_table(table_out, runs, done, idle, machine);
   if (json) {
     std::cout << "{\n  \"machine\": ";
     json_string(std::cout, machine);
+    std::cout << ",\n  \"rounds\": " << rounds;
     std::cout << ",\n  \"jitter_floor_cyclictest\": ";
     Figures c;
     if (idle.ok) add_cyclictest(c, "x", idle);
@@ -1157,7 +1226,8 @@ int main(int argc, char** argv) {
   }
   if (!png.empty()) {
     std::vector<std::string> args = {"/usr/bin/python3", plotter, png};
-    for (const auto& t : done) args.push_back(t + "=" + base.out_dir + "/" + t + "_latency.csv");
+    const std::string last = rounds > 1 ? base.out_dir + "/round-" + std::to_string(rounds) : base.out_dir;
+    for (const auto& t : done) args.push_back(t + "=" + last + "/" + t + "_latency.csv");
     cell::ChildProcess plot("plot", args, {}, base.out_dir + "/plot.log");
     const int st = plot.wait();
     if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0)) {
