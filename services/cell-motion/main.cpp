@@ -3,11 +3,17 @@
 // limits, command timeout) and sends joint set-points through the configured arm driver.
 // Publishes cell/robot/state every cycle.
 
+#include <poll.h>
+#include <sys/timerfd.h>
+#include <unistd.h>
+
 #include <array>
-#include <condition_variable>
+#include <cerrno>
 #include <cstdio>
-#include <mutex>
+#include <cstring>
 #include <exception>
+#include <mutex>
+#include <stdexcept>
 
 #include "cell/core/config.hpp"
 #include "cell/core/log.hpp"
@@ -57,16 +63,31 @@ motion::ServoCommand from_msg(const msg::MotionCommand& c) {
   return s;
 }
 
-// Fast DDS's thread hands the commands over to the servo loop here, so that the loop never
-// waits inside the middleware: seen with Debian's Fast DDS 2.9.1, a reader's wait blocked for
-// a second while a killed command writer was being removed — a second without servo cycles.
-// A fixed ring (no allocation); when full, the oldest command is dropped (the newest wins).
-class CommandMailbox : public eprosima::fastdds::dds::DataReaderListener {
+// The servo cycle, run by whichever thread finds it due (CyclePacer decides when): the
+// command reader's listener, when a command is due at its arrival, which is the usual case
+// (no hand-over to another thread: one wake-up less per command, and no wait for it); the
+// service's thread, woken by a timer, for a command early for its slot, a slot without a
+// command, and so timeouts and holding. The middleware's thread never waits here: seen with
+// Debian's Fast DDS 2.9.1, a reader's wait blocked for a second while a killed command writer
+// was being removed; the timer goes on meanwhile, so do the cycles without commands (and the
+// command timeout stops the robot). Commands wait in a fixed ring (no allocation); when it is
+// full, the oldest is dropped (the newest wins).
+class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
  public:
+  MotionCycle(motion::Servo& servo, drivers::ArmDriver& arm,
+              cell::dds::Writer<msg::RobotStatePubSubType>& state_writer, const motion::CyclePacerConfig& pacer)
+      : servo_(servo), arm_(arm), state_writer_(state_writer), pacer_(pacer, monotonic_ns()),
+        timer_(timerfd_create(CLOCK_MONOTONIC, TFD_CLOEXEC)) {
+    if (timer_ < 0) throw std::runtime_error(std::string("timerfd_create: ") + std::strerror(errno));
+  }
+  ~MotionCycle() override { ::close(timer_); }
+  MotionCycle(const MotionCycle&) = delete;
+  MotionCycle& operator=(const MotionCycle&) = delete;
+
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     eprosima::fastdds::dds::SampleInfo info;
     const int64_t now = monotonic_ns();
-    std::unique_lock<std::mutex> lock(mutex_);
+    std::lock_guard<std::mutex> lock(mutex_);
     while (reader->take_next_sample(&incoming_, &info) == cell::dds::kOk) {
       if (!info.valid_data) continue;
       newest_arrival_ns_ = now;
@@ -74,34 +95,104 @@ class CommandMailbox : public eprosima::fastdds::dds::DataReaderListener {
       if (size_ < kCapacity) ++size_;
       else head_ = (head_ + 1) % kCapacity;
     }
-    lock.unlock();
-    ready_.notify_one();
+    if (!running_) return;
+    if (pacer_.due_ns(newest_arrival_ns_) <= now) cycle(now);
+    arm_timer();
   }
-  /// Waits until a command that arrived after `after_ns` is there, or until `deadline_ns`
-  /// (CLOCK_MONOTONIC). Returns when the newest waiting command arrived, -1 if none waits.
-  int64_t wait_for_arrival_after(int64_t after_ns, int64_t deadline_ns) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    const auto deadline = std::chrono::steady_clock::time_point(std::chrono::nanoseconds(deadline_ns));
-    ready_.wait_until(lock, deadline, [&] { return size_ > 0 && newest_arrival_ns_ > after_ns; });
-    return size_ > 0 ? newest_arrival_ns_ : -1;
-  }
-  bool pop(msg::MotionCommand& out) {
+
+  /// The service's thread: cycles when the timer says one is due, until a stop is requested.
+  void run_until_stopped() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      running_ = true;
+      arm_timer();
+    }
+    pollfd pfd{timer_, POLLIN, 0};
+    while (!stop_requested()) {
+      // at most 50 ms asleep: stop requests and the watchdog are looked at here
+      if (poll(&pfd, 1, 50) > 0) {
+        uint64_t expirations = 0;  // drained; whether a cycle is due is decided below
+        const ssize_t drained = read(timer_, &expirations, sizeof expirations);
+        (void)drained;
+      }
+      notify_watchdog();
+      std::lock_guard<std::mutex> lock(mutex_);
+      const int64_t now = monotonic_ns();
+      if (next_due_ns() <= now) cycle(now);
+      arm_timer();
+    }
     std::lock_guard<std::mutex> lock(mutex_);
-    if (size_ == 0) return false;
-    out = ring_[head_];
-    head_ = (head_ + 1) % kCapacity;
-    --size_;
-    return true;
+    running_ = false;  // the listener may still be called until the reader is gone
   }
 
  private:
   static constexpr size_t kCapacity = 8;
+  motion::Servo& servo_;
+  drivers::ArmDriver& arm_;
+  cell::dds::Writer<msg::RobotStatePubSubType>& state_writer_;
+  motion::CyclePacer pacer_;
+  const int timer_;
   std::mutex mutex_;
-  std::condition_variable ready_;
+  bool running_ = false;
   std::array<msg::MotionCommand, kCapacity> ring_;
-  msg::MotionCommand incoming_;
+  msg::MotionCommand incoming_, command_;
   size_t head_ = 0, size_ = 0;
   int64_t newest_arrival_ns_ = -1;
+  msg::RobotState state_;
+  drivers::ArmState arm_state_;
+  uint64_t seq_ = 0;
+  std::string last_reason_;
+  motion::Mode last_mode_ = motion::Mode::hold;
+
+  int64_t next_due_ns() const { return size_ > 0 ? pacer_.due_ns(newest_arrival_ns_) : pacer_.closes_ns(); }
+
+  void arm_timer() {
+    const int64_t t = next_due_ns();
+    itimerspec spec{};
+    spec.it_value.tv_sec = static_cast<time_t>(t / 1000000000);
+    spec.it_value.tv_nsec = static_cast<long>(t % 1000000000);
+    if (spec.it_value.tv_sec == 0 && spec.it_value.tv_nsec == 0) spec.it_value.tv_nsec = 1;  // 0 disarms
+    timerfd_settime(timer_, TFD_TIMER_ABSTIME, &spec, nullptr);
+  }
+
+  // Under mutex_.
+  void cycle(int64_t now) {
+    if (arm_.read_state(arm_state_)) servo_.on_joint_state(arm_state_.q, arm_state_.qd, now);
+    const bool applied = size_ > 0;
+    while (size_ > 0) {
+      command_ = ring_[head_];
+      head_ = (head_ + 1) % kCapacity;
+      --size_;
+      servo_.on_command(from_msg(command_), now);
+    }
+    const motion::SetPoint sp = servo_.cycle(now);
+    if (sp.valid) arm_.write_setpoint(sp.q, sp.qd);
+
+    state_.header().seq(++seq_);
+    state_.header().stamp_ns(realtime_ns());
+    const Pose pose = servo_.measured_pose();
+    const Eigen::Vector4d twist = servo_.measured_twist();
+    for (int i = 0; i < 4; ++i) {
+      state_.joint_position()[i] = servo_.measured_joints()(i);
+      state_.joint_velocity()[i] = servo_.measured_joint_velocity()(i);
+      state_.pose()[i] = pose(i);
+      state_.twist()[i] = twist(i);
+      state_.target()[i] = servo_.target()(i);
+    }
+    state_.mode(to_msg(servo_.mode()));
+    state_.faults(servo_.faults());
+    if (servo_.reason() != last_reason_ || servo_.mode() != last_mode_) {
+      if (!servo_.reason().empty() && servo_.reason() != last_reason_) log_warn(servo_.reason());
+      last_reason_ = servo_.reason();
+      last_mode_ = servo_.mode();
+      state_.fault_reason(last_reason_.substr(0, 127));
+    }
+    state_.last_command_seq(servo_.last_command_seq());
+    state_.answered_wrench_seq(servo_.answered_wrench_seq());
+    if (servo_.applied_new_command()) state_.command_applied_ns(realtime_ns());
+    state_writer_.write(state_);
+    pacer_.cycle_done(monotonic_ns(), applied ? newest_arrival_ns_ : -1);
+  }
 };
 
 int run(const ServiceArgs& args) {
@@ -120,72 +211,18 @@ int run(const ServiceArgs& args) {
   auto arm = drivers::make_arm(section, ctx);
   section.finish();
 
-  CommandMailbox mailbox;
-  cell::dds::Reader<msg::MotionCommandPubSubType> commands(participant, topics::kRobotCommand, qos::kCommandReader,
-                                                           &mailbox);
   cell::dds::Writer<msg::RobotStatePubSubType> state_writer(participant, topics::kRobotState, qos::kStreamWriter);
-
   motion::Servo servo(kinematics, servo_config);
+  MotionCycle cycle(servo, *arm, state_writer, pacer_config);
+  // last: destroyed first, so that its listener is never called on a destroyed cycle
+  cell::dds::Reader<msg::MotionCommandPubSubType> commands(participant, topics::kRobotCommand, qos::kCommandReader,
+                                                           &cycle);
   log_info("driver " + arm->description() + ", servo at " + std::to_string(int(1.0 / servo_config.period)) +
            " Hz locked to the command stream's phase (window -" + std::to_string(pacer_config.early_ns / 1000) +
            "/+" + std::to_string(pacer_config.late_ns / 1000) + " us), command timeout " +
            std::to_string(servo_config.command_timeout * 1e3) + " ms");
   notify_ready("servoing");
-
-  msg::MotionCommand command;
-  msg::RobotState state;
-  drivers::ArmState arm_state;
-  uint64_t seq = 0;
-  std::string last_reason;
-  motion::Mode last_mode = servo.mode();
-  // The servo cycles on a grid locked to the command stream's phase (CyclePacer): a command
-  // on time is applied at its arrival, and the set-point stream's period stays within the
-  // configured window, also without commands (holding, timeouts and the state stream).
-  motion::CyclePacer pacer(pacer_config, monotonic_ns());
-
-  while (!stop_requested()) {
-    int64_t arrival = mailbox.wait_for_arrival_after(-1, pacer.closes_ns());
-    while (arrival >= 0) {  // a command waits: until it is due, or a newer one is sooner
-      const int64_t newer = mailbox.wait_for_arrival_after(arrival, pacer.due_ns(arrival));
-      if (newer == arrival) break;
-      arrival = newer;
-    }
-    notify_watchdog();
-    const int64_t now = monotonic_ns();
-    if (arm->read_state(arm_state)) servo.on_joint_state(arm_state.q, arm_state.qd, now);
-    bool applied = false;
-    while (mailbox.pop(command)) {
-      servo.on_command(from_msg(command), now);
-      applied = true;
-    }
-    const motion::SetPoint sp = servo.cycle(now);
-    if (sp.valid) arm->write_setpoint(sp.q, sp.qd);
-
-    state.header().seq(++seq);
-    state.header().stamp_ns(realtime_ns());
-    const Pose pose = servo.measured_pose();
-    const Eigen::Vector4d twist = servo.measured_twist();
-    for (int i = 0; i < 4; ++i) {
-      state.joint_position()[i] = servo.measured_joints()(i);
-      state.joint_velocity()[i] = servo.measured_joint_velocity()(i);
-      state.pose()[i] = pose(i);
-      state.twist()[i] = twist(i);
-      state.target()[i] = servo.target()(i);
-    }
-    state.mode(to_msg(servo.mode()));
-    state.faults(servo.faults());
-    if (servo.reason() != last_reason || servo.mode() != last_mode) {
-      if (!servo.reason().empty() && servo.reason() != last_reason) log_warn(servo.reason());
-      last_reason = servo.reason();
-      last_mode = servo.mode();
-      state.fault_reason(last_reason.substr(0, 127));
-    }
-    state.last_command_seq(servo.last_command_seq());
-    state.answered_wrench_seq(servo.answered_wrench_seq());
-    if (servo.applied_new_command()) state.command_applied_ns(realtime_ns());
-    state_writer.write(state);
-    pacer.cycle_done(monotonic_ns(), !applied ? -1 : arrival >= 0 ? arrival : now);
-  }
+  cycle.run_until_stopped();
   notify_stopping();
   log_info("stopping (the arm holds its last set-point)");
   return 0;
