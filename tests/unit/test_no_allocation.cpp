@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -21,6 +22,7 @@
 
 #include "cell/control/strategy.hpp"
 #include "cell/control/task_supervisor.hpp"
+#include "cell/motion/cycle_pacer.hpp"
 #include "cell/motion/servo.hpp"
 #include "cell/sensing/wrench_pipeline.hpp"
 
@@ -182,6 +184,25 @@ TEST(NoAllocation, ServoTwistMode) {
       },
       motion::Mode::twist);
   EXPECT_EQ(n, 0u) << "Servo::on_joint_state/on_command/cycle allocated in twist mode";
+}
+
+TEST(NoAllocation, CyclePacer) {
+  // cell-motion asks the pacer when to cycle on every arrival and tells it of every cycle
+  motion::CyclePacerConfig config;
+  motion::CyclePacer pacer(config, 0);
+  int64_t now = 0;
+  uint64_t n = 0;
+  {
+    CountingScope scope;
+    for (int i = 0; i < kCycles; ++i) {
+      const int64_t arrival = i % 7 == 3 ? -1 : now + 250000 + (i % 5) * 40000;  // some slots without one
+      now = arrival >= 0 ? std::max(pacer.due_ns(arrival), arrival) : pacer.closes_ns();
+      pacer.cycle_done(now, arrival);
+    }
+    n = scope.count();
+  }
+  EXPECT_TRUE(pacer.locked());
+  EXPECT_EQ(n, 0u) << "CyclePacer allocated";
 }
 
 TEST(NoAllocation, ServoPoseMode) {
