@@ -24,6 +24,12 @@ const char* kUsage =
     "usage: cell-sim --config FILE [--domain N] [--profiles FILE]\n"
     "reads the 'sim' section of the cell configuration";
 
+std::string join4(const sim::Vec4& v) {
+  std::string s;
+  for (int i = 0; i < 4; ++i) s += (i ? ", " : "") + std::to_string(v(i));
+  return s;
+}
+
 int run(const ServiceArgs& args) {
   ConfigNode root = ConfigNode::load_file(args.config_path);
   ConfigNode section = root.section("sim");
@@ -49,18 +55,33 @@ int run(const ServiceArgs& args) {
   uint64_t seq = 0;
   PeriodicTimer timer(static_cast<int64_t>(config.tick_period * 1e9));
   LogThrottle late_log(std::chrono::seconds(5));
+  LogThrottle bad_setpoint_log(std::chrono::seconds(1));
 
   while (!stop_requested()) {
     timer.wait();
     notify_watchdog();
-    if (joint_commands.take_latest(command) > 0) {
+    // every waiting set-point is checked (a bad one is reported even when a good one
+    // follows it within the tick); the newest good one is applied
+    bool have_setpoint = false;
+    sim::Vec4 q_set, qd_set;
+    while (joint_commands.take(command)) {
       sim::Vec4 q, qd;
       for (int i = 0; i < 4; ++i) {
         q(i) = command.position()[i];
         qd(i) = command.velocity()[i];
       }
-      if (q.allFinite() && qd.allFinite()) cell.set_joint_setpoint(q, qd);
+      if (q.allFinite() && qd.allFinite()) {
+        q_set = q;
+        qd_set = qd;
+        have_setpoint = true;
+      } else if (bad_setpoint_log.allow()) {
+        // as a real arm's servo would: refuse it and hold the previous set-point
+        log_error("joint set-point seq " + std::to_string(command.header().seq()) +
+                  " refused: position and velocity must be finite numbers, got position (" + join4(q) +
+                  ") velocity (" + join4(qd) + "); the arm holds its previous set-point");
+      }
     }
+    if (have_setpoint) cell.set_joint_setpoint(q_set, qd_set);
     cell.tick();
     const int64_t stamp = realtime_ns();
     ++seq;

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
+#include <thread>
 
 #include "cell/core/config.hpp"
 #include "support/cell_processes.hpp"
@@ -165,6 +168,34 @@ TEST_F(Phase1Processes, NonFiniteCommandIsRejectedAndTheRobotStops) {
   // it moved by the valid commands only (about 0.1 s at 2 mm/s), and not sideways
   EXPECT_LT(std::abs(last.pose()[0] - before.pose()[0]), 0.001);
   EXPECT_LT(std::abs(last.pose()[1] - before.pose()[1]), 1e-4);
+}
+
+TEST_F(Phase1Processes, NonFiniteJointSetPointIsRefusedByTheSimulatedArmWithAnError) {
+  // what a faulty motion driver could send the arm: cell-sim refuses it, says so, and the
+  // arm stays where it is
+  cell::dds::Writer<msg::JointCommandPubSubType> setpoints(client_->participant(), topics::kSimJointCommand,
+                                                           qos::kStreamWriter);
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (setpoints.matched() == 0 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(10ms);
+  ASSERT_GT(setpoints.matched(), 0u);
+  const msg::RobotState before = client_->latest_state();
+  msg::JointCommand bad;
+  bad.header().seq(424242);
+  bad.position()[0] = std::nan("");
+  bad.position()[2] = 0.5;
+  for (int i = 0; i < 20; ++i) {  // best effort, as the arm's stream is: a few times over
+    setpoints.write(bad);
+    std::this_thread::sleep_for(5ms);
+  }
+  const auto states = client_->collect_states(300ms);
+  ASSERT_FALSE(states.empty());
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(states.back().pose()[i], before.pose()[i], 1e-4) << "axis " << i;
+  std::ifstream log(test_log_dir() + "/cell-sim.log");
+  std::stringstream text;
+  text << log.rdbuf();
+  EXPECT_NE(text.str().find("joint set-point seq 424242 refused: position and velocity must be finite"),
+            std::string::npos)
+      << text.str();
 }
 
 }  // namespace
