@@ -67,17 +67,17 @@ motion::ServoCommand from_msg(const msg::MotionCommand& c) {
 // command reader's listener, when a command is due at its arrival, which is the usual case
 // (no hand-over to another thread: one wake-up less per command, and no wait for it); the
 // service's thread, woken by a timer, for a command early for its slot, a slot without a
-// command, and so timeouts and holding. The middleware's thread never waits here: seen with
-// Debian's Fast DDS 2.9.1, a reader's wait blocked for a second while a killed command writer
-// was being removed; the timer goes on meanwhile, so do the cycles without commands (and the
-// command timeout stops the robot). Commands wait in a fixed ring (no allocation); when it is
-// full, the oldest is dropped (the newest wins).
+// command, and so timeouts and holding. Seen with Debian's Fast DDS 2.9.1, a reader's wait
+// blocked for a second while a killed command writer was being removed: commands are taken
+// outside the cycle's lock, so the timer's cycles go on meanwhile (and the command timeout
+// stops the robot). Commands wait in a fixed ring (no allocation); when it is full, the
+// oldest is dropped (the newest wins).
 class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
  public:
   MotionCycle(motion::Servo& servo, drivers::ArmDriver& arm,
               cell::dds::Writer<msg::RobotStatePubSubType>& state_writer, const motion::CyclePacerConfig& pacer)
       : servo_(servo), arm_(arm), state_writer_(state_writer), pacer_(pacer, monotonic_ns()),
-        timer_(timerfd_create(CLOCK_MONOTONIC, TFD_CLOEXEC)) {
+        timer_(timerfd_create(CLOCK_MONOTONIC, TFD_CLOEXEC | TFD_NONBLOCK)) {
     if (timer_ < 0) throw std::runtime_error(std::string("timerfd_create: ") + std::strerror(errno));
   }
   ~MotionCycle() override { ::close(timer_); }
@@ -85,17 +85,26 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
   MotionCycle& operator=(const MotionCycle&) = delete;
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    // taken before the cycle's lock: a take that blocks inside the middleware holds up no
+    // cycle (staging_mutex_ is the listener's own, in case two transports' threads call it)
+    std::lock_guard<std::mutex> staging(staging_mutex_);
     eprosima::fastdds::dds::SampleInfo info;
-    const int64_t now = monotonic_ns();
+    size_t taken = 0;
+    while (taken < kCapacity && reader->take_next_sample(&staged_[taken], &info) == cell::dds::kOk)
+      if (info.valid_data) ++taken;
+    if (taken == 0) return;
+    const int64_t arrival = monotonic_ns();
     std::lock_guard<std::mutex> lock(mutex_);
-    while (reader->take_next_sample(&incoming_, &info) == cell::dds::kOk) {
-      if (!info.valid_data) continue;
-      newest_arrival_ns_ = now;
-      ring_[(head_ + size_) % kCapacity] = incoming_;
+    for (size_t i = 0; i < taken; ++i) {
+      const size_t slot = (head_ + size_) % kCapacity;
+      ring_[slot] = staged_[i];
+      arrival_ns_[slot] = arrival;
       if (size_ < kCapacity) ++size_;
       else head_ = (head_ + 1) % kCapacity;
     }
+    newest_arrival_ns_ = arrival;
     if (!running_) return;
+    const int64_t now = monotonic_ns();
     if (pacer_.due_ns(newest_arrival_ns_) <= now) cycle(now);
     arm_timer();
   }
@@ -111,7 +120,10 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
     while (!stop_requested()) {
       // at most 50 ms asleep: stop requests and the watchdog are looked at here
       if (poll(&pfd, 1, 50) > 0) {
-        uint64_t expirations = 0;  // drained; whether a cycle is due is decided below
+        // drained without blocking (the listener may have re-armed the timer since the poll
+        // woke: a blocking read would then wait for the new time, watchdog and stop unseen);
+        // whether a cycle is due is decided below
+        uint64_t expirations = 0;
         const ssize_t drained = read(timer_, &expirations, sizeof expirations);
         (void)drained;
       }
@@ -132,10 +144,11 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
   cell::dds::Writer<msg::RobotStatePubSubType>& state_writer_;
   motion::CyclePacer pacer_;
   const int timer_;
-  std::mutex mutex_;
+  std::mutex mutex_, staging_mutex_;
   bool running_ = false;
-  std::array<msg::MotionCommand, kCapacity> ring_;
-  msg::MotionCommand incoming_, command_;
+  std::array<msg::MotionCommand, kCapacity> ring_, staged_;  // staged_: the listener's only
+  std::array<int64_t, kCapacity> arrival_ns_{};
+  msg::MotionCommand command_;
   size_t head_ = 0, size_ = 0;
   int64_t newest_arrival_ns_ = -1;
   msg::RobotState state_;
@@ -143,6 +156,7 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
   uint64_t seq_ = 0;
   std::string last_reason_;
   motion::Mode last_mode_ = motion::Mode::hold;
+  LogThrottle timer_log_{std::chrono::seconds(5)};
 
   int64_t next_due_ns() const { return size_ > 0 ? pacer_.due_ns(newest_arrival_ns_) : pacer_.closes_ns(); }
 
@@ -152,15 +166,17 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
     spec.it_value.tv_sec = static_cast<time_t>(t / 1000000000);
     spec.it_value.tv_nsec = static_cast<long>(t % 1000000000);
     if (spec.it_value.tv_sec == 0 && spec.it_value.tv_nsec == 0) spec.it_value.tv_nsec = 1;  // 0 disarms
-    timerfd_settime(timer_, TFD_TIMER_ABSTIME, &spec, nullptr);
+    // cannot fail with a valid descriptor and time; if it did, the 50 ms poll still cycles
+    if (timerfd_settime(timer_, TFD_TIMER_ABSTIME, &spec, nullptr) != 0 && timer_log_.allow())
+      log_error(std::string("timerfd_settime: ") + std::strerror(errno));
   }
 
   // Under mutex_.
   void cycle(int64_t now) {
     if (arm_.read_state(arm_state_)) servo_.on_joint_state(arm_state_.q, arm_state_.qd, now);
-    const bool applied = size_ > 0;
     while (size_ > 0) {
       command_ = ring_[head_];
+      pacer_.command_applied(arrival_ns_[head_]);
       head_ = (head_ + 1) % kCapacity;
       --size_;
       servo_.on_command(from_msg(command_), now);
@@ -191,7 +207,7 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
     state_.answered_wrench_seq(servo_.answered_wrench_seq());
     if (servo_.applied_new_command()) state_.command_applied_ns(realtime_ns());
     state_writer_.write(state_);
-    pacer_.cycle_done(monotonic_ns(), applied ? newest_arrival_ns_ : -1);
+    pacer_.cycle_done(monotonic_ns());
   }
 };
 

@@ -197,7 +197,8 @@ TEST(NoAllocation, CyclePacer) {
     for (int i = 0; i < kCycles; ++i) {
       const int64_t arrival = i % 7 == 3 ? -1 : now + 250000 + (i % 5) * 40000;  // some slots without one
       now = arrival >= 0 ? std::max(pacer.due_ns(arrival), arrival) : pacer.closes_ns();
-      pacer.cycle_done(now, arrival);
+      if (arrival >= 0) pacer.command_applied(arrival);
+      pacer.cycle_done(now);
     }
     n = scope.count();
   }

@@ -27,39 +27,45 @@ int64_t CyclePacer::due_ns(int64_t arrival_ns) const {
   return closes_ns();
 }
 
-void CyclePacer::cycle_done(int64_t now_ns, int64_t arrival_ns) {
-  advance(arrival_ns);
+void CyclePacer::command_applied(int64_t arrival_ns) {
+  ++applied_;
+  newest_ns_ = std::max(newest_ns_, arrival_ns);
+  if (!locked_) return;
+  // the offset from the nearest grid point: a command that missed its window and waited for
+  // this one was late for the previous one, not early for this one
+  const int64_t p = config_.period_ns;
+  int64_t offset = (arrival_ns - grid_ns_) % p;
+  if (offset >= p / 2) offset -= p;
+  if (offset < -p / 2) offset += p;
+  if (arrival_ns == newest_ns_) last_offset_ns_ = offset;
+  slew_sum_ns_ += offset > 0 ? config_.slew_ns : offset < 0 ? -config_.slew_ns : 0;
+}
+
+void CyclePacer::cycle_done(int64_t now_ns) {
+  const int64_t p = config_.period_ns;
+  if (applied_ == 0) {
+    if (++cycles_without_command_ >= config_.unlock_after) locked_ = false;
+    grid_ns_ += p;
+  } else if (!locked_) {
+    // lock on this cycle's command: it ran at its arrival, which becomes the grid's phase
+    locked_ = true;
+    last_offset_ns_ = 0;
+    grid_ns_ = newest_ns_ + p;
+  } else {
+    // at most one slew a cycle: the period's bound holds with several commands a slot
+    grid_ns_ += p + std::clamp(slew_sum_ns_, -config_.slew_ns, config_.slew_ns);
+  }
+  if (applied_ > 0) cycles_without_command_ = 0;
+  applied_ = 0;
+  newest_ns_ = -1;
+  slew_sum_ns_ = 0;
   // a cycle that ran more than a period late (the machine stalled) does not leave a backlog
   // of cycles to run back to back: the grid skips ahead, as PeriodicTimer does
   if (closes_ns() < now_ns) {
     const int64_t behind = now_ns - closes_ns();
-    grid_ns_ += (behind / config_.period_ns + 1) * config_.period_ns;
+    grid_ns_ += (behind / p + 1) * p;
     ++skipped_;
   }
-}
-
-void CyclePacer::advance(int64_t arrival_ns) {
-  const int64_t p = config_.period_ns;
-  if (arrival_ns < 0) {
-    if (++cycles_without_command_ >= config_.unlock_after) locked_ = false;
-    grid_ns_ += p;
-    return;
-  }
-  cycles_without_command_ = 0;
-  if (!locked_) {
-    // lock on this command: it ran at its arrival, which becomes the grid's phase
-    locked_ = true;
-    last_offset_ns_ = 0;
-    grid_ns_ = arrival_ns + p;
-    return;
-  }
-  // the offset from the nearest grid point: a command that missed its window and waited for
-  // this one was late for the previous one, not early for this one
-  int64_t offset = (arrival_ns - grid_ns_) % p;
-  if (offset >= p / 2) offset -= p;
-  if (offset < -p / 2) offset += p;
-  last_offset_ns_ = offset;
-  grid_ns_ += p + (offset > 0 ? config_.slew_ns : offset < 0 ? -config_.slew_ns : 0);
 }
 
 }  // namespace cell::motion

@@ -58,14 +58,15 @@ LoopRun run_loop(CyclePacer& pacer, const std::vector<int64_t>& arrivals, int64_
       break;
     }
     t += late_by(r.cycles.size());
-    int64_t newest = -1;
+    bool applied = false;
     while (next < arrivals.size() && arrivals[next] <= t) {
-      newest = arrivals[next];
+      pacer.command_applied(arrivals[next]);
       r.applied_at[next++] = t;
+      applied = true;
     }
     r.cycles.push_back(t);
-    pacer.cycle_done(t, newest);
-    if (newest >= 0) r.offsets.push_back(pacer.last_offset_ns());
+    pacer.cycle_done(t);
+    if (applied) r.offsets.push_back(pacer.last_offset_ns());
     previous = t;
   }
   return r;
@@ -164,6 +165,25 @@ TEST(CyclePacer, ZeroWindowsMakeAStrictlyFixedRateServoAtTheStreamsPhase) {
   while (r.cycles[first_locked] < a.front()) ++first_locked;
   // the grid slews by at most 2 us a cycle toward the stream's phase, and otherwise is fixed
   for (int64_t p : periods(r.cycles, first_locked + 1)) EXPECT_LE(std::abs(p - kMs), 2 * kUs);
+}
+
+TEST(CyclePacer, TwoCommandsASlotKeepTheGridAtThePeriod) {
+  // a 2 kHz stream: each slot applies one early and one late command, which balance out
+  // (the grid neither drifts nor makes the commands wait more and more); one servo cycle a
+  // period applies both, the older one superseded
+  const CyclePacerConfig c = pacer_config(100, 200);
+  CyclePacer pacer(c, 0);
+  std::vector<int64_t> a;
+  for (int k = 0; k < 8000; ++k) a.push_back(5 * kMs + 300 * kUs + k * kMs / 2);
+  const LoopRun r = run_loop(pacer, a, 4005 * kMs);
+  const std::vector<int64_t> p = periods(r.cycles, r.cycles.size() / 2);
+  double mean = 0;
+  for (int64_t x : p) mean += double(x);
+  mean /= double(p.size());
+  EXPECT_NEAR(mean, double(kMs), 100.0) << "the grid drifts";
+  int64_t worst_wait = 0;
+  for (size_t i = a.size() / 2; i < a.size(); ++i) worst_wait = std::max(worst_wait, r.applied_at[i] - a[i]);
+  EXPECT_LE(worst_wait, kMs) << "a command waited more than a period";
 }
 
 TEST(CyclePacer, AStalledLoopSkipsAheadInsteadOfRunningCyclesBackToBack) {

@@ -13,8 +13,9 @@
 //     close if none comes).
 // So the period stays within [P - early - late, P + early + late], whatever the chain before
 // cell-motion does; early = late = 0 is a strictly fixed-rate servo at the stream's phase.
-// The grid's phase follows the median arrival offset by `slew` per cycle (a quantile
-// tracker: one late or early command moves it by `slew` only). Without commands for
+// The grid's phase follows the median arrival offset: each command applied moves it by
+// `slew` toward its arrival, at most `slew` a cycle (a quantile tracker: one late or early
+// command moves it by `slew` only; two commands a slot, a 2 kHz stream, balance out). Without commands for
 // `unlock_after` cycles the grid runs free at the period; the next command then re-locks it
 // at once (that one cycle may come early). A cycle later than its window by a period or more
 // (the machine stalled) skips the grid ahead rather than bunching cycles. Never allocates.
@@ -50,9 +51,10 @@ class CyclePacer {
   /// (a newer arrival can make it due sooner: ask again).
   int64_t due_ns(int64_t arrival_ns) const;
 
-  /// To be called after each cycle, run at `now_ns`: `arrival_ns` is when the newest command
-  /// it applied arrived, or a negative value if it applied none.
-  void cycle_done(int64_t now_ns, int64_t arrival_ns);
+  /// To be called for each command a cycle applies, with when it arrived, before cycle_done.
+  void command_applied(int64_t arrival_ns);
+  /// To be called after each cycle, run at `now_ns`.
+  void cycle_done(int64_t now_ns);
 
   bool locked() const { return locked_; }
   /// Offset of the latest command's arrival from its grid point [ns], for statistics.
@@ -67,8 +69,10 @@ class CyclePacer {
   int cycles_without_command_ = 0;
   int64_t last_offset_ns_ = 0;
   uint64_t skipped_ = 0;
-
-  void advance(int64_t arrival_ns);
+  // the commands of the cycle in progress
+  int applied_ = 0;
+  int64_t newest_ns_ = -1;
+  int64_t slew_sum_ns_ = 0;
 };
 
 }  // namespace cell::motion
