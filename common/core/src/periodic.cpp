@@ -95,8 +95,10 @@ void apply_realtime_or_throw(const RealtimeOptions& o) {
   if (o.fifo_priority == 0 && !o.lock_memory && o.cpu < 0) return;
   const std::string errors = apply_realtime(o);
   if (errors.empty()) {
-    log_info("real-time options applied (SCHED_FIFO " + std::to_string(o.fifo_priority) + ", mlockall " +
-             (o.lock_memory ? "on" : "off") + ", cpu " + std::to_string(o.cpu) + ")");
+    log_info(std::string("real-time options applied (") +
+             (o.fifo_priority > 0 ? "SCHED_FIFO " + std::to_string(o.fifo_priority) : "default scheduler") +
+             ", mlockall " + (o.lock_memory ? "on" : "off") + ", " +
+             (o.cpu >= 0 ? "cpu " + std::to_string(o.cpu) : "any cpu") + ")");
   } else if (o.enforce) {
     throw std::runtime_error("real-time options requested but not applied: " + errors +
                              "(set realtime.enforce: false to run without them)");
