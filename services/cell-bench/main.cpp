@@ -16,9 +16,10 @@
 //        hops        sensor->controller  ControlState.wrench_received_ns - wrench_stamp_ns
 //                    controller compute  ControlState.compute_ns
 //                    controller->motion  command_applied_ns - ControlState.header.stamp_ns
-//        loops       |period - 1 ms| of cell/sim/joint_state stamps (sim), cell/robot/state
-//                    stamps (motion), and of the arrival of cell/sensor/wrench here (sensor:
-//                    its stamps are cell-sim's), cycles more than 1 ms late counted apart
+//        loops       |period - 1 ms| of each loop's own clock: cell/sim/joint_state stamps
+//                    (sim), cell/robot/state stamps (motion), cell/sensor/wrench published_ns
+//                    (sensor; its header's stamp is cell-sim's measurement), cycles more than
+//                    1 ms late counted apart; and, for the record, of the wrench's arrival here
 //        CPU         utime + stime of each service over the window (/proc/PID/stat)
 //      and, at the same time, cyclictest under that load (for the record);
 // and once per run the machine's wake-up jitter at 1 kHz with cyclictest (rt-tests), idle.
@@ -482,7 +483,7 @@ PingPong ping_pong(cell::dds::Participant& p, const std::string& exe, const std:
 // =======================================================================================
 // recording the cell from the wire
 
-struct WrenchRec { uint64_t seq; int64_t stamp, rx_mono; };
+struct WrenchRec { uint64_t seq; int64_t stamp, published, rx_mono; };
 struct StateRec { uint64_t seq; int64_t stamp; uint64_t command_seq, answered; int64_t applied; };
 struct ControlRec { uint64_t seq; int64_t stamp; uint64_t wrench_seq; int64_t wrench_stamp, wrench_rx, compute; };
 struct JointRec { uint64_t seq; int64_t stamp; };
@@ -609,7 +610,7 @@ int run_transport(const TransportOptions& o) {
   rec.joints.reserve(400000);
   Recorder<msg::WrenchPubSubType> wrench_rec([&rec](const msg::Wrench& w) {
     if (w.flags() == 0) rec.sensor_ok = true;
-    if (rec.on) rec.wrenches.push_back({w.header().seq(), w.header().stamp_ns(), monotonic_ns()});
+    if (rec.on) rec.wrenches.push_back({w.header().seq(), w.header().stamp_ns(), w.published_ns(), monotonic_ns()});
   });
   Recorder<msg::RobotStatePubSubType> state_rec([&rec](const msg::RobotState& s) {
     if (s.mode() != msg::MODE_FAULT) rec.robot_ok = true;
@@ -794,7 +795,9 @@ int run_transport(const TransportOptions& o) {
 
   add_loop(f, "loop.sim", rec.joints, &JointRec::stamp, o.cyclictest_p99_us);
   add_loop(f, "loop.motion", rec.states, &StateRec::stamp, o.cyclictest_p99_us);
-  add_loop(f, "loop.sensor", rec.wrenches, &WrenchRec::rx_mono, o.cyclictest_p99_us);
+  add_loop(f, "loop.sensor", rec.wrenches, &WrenchRec::published, o.cyclictest_p99_us);
+  // the same stream where it arrives, one DDS hop later (for the record, not a loop's own)
+  add_loop(f, "arrival.sensor", rec.wrenches, &WrenchRec::rx_mono, o.cyclictest_p99_us);
 
   double others = 0;
   for (const auto& n : names) {
@@ -893,6 +896,7 @@ void print_table(std::ostream& out, const std::map<std::string, Figures>& runs, 
     print_row(std::string("loop ") + l + " periods > 1 ms late (count)", k + ".late_1ms", "", 0);
     print_row(std::string("loop ") + l + " p99 without those", k + ".p99_without_late_us", "", 1);
   }
+  print_row("sensor's wrench |period-1ms| p99 where it arrives", "arrival.sensor.p99_us", "arrival.sensor.ratio_p99", 1);
   print_row("load average (1 min) at the window's start", "machine.loadavg_1min_at_start", "", 2);
   print_row("load average (1 min) at the window's end", "machine.loadavg_1min_at_end", "", 2);
   print_row("cyclictest under the cell's load p99", "cyclictest_under_load.p99_us", "", 0);

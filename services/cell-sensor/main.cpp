@@ -93,6 +93,7 @@ class Acquisition {
   void publish(uint32_t flags) {
     out_.header().seq(++seq_);
     out_.flags(flags);
+    out_.published_ns(realtime_ns());
     if (!writer_.write(out_) && write_failure_log_.allow())
       log_warn("writing cell/sensor/wrench failed (" + std::to_string(write_failure_log_.suppressed()) +
                " more failures not logged)");
