@@ -49,7 +49,7 @@ motion:
   # The servo's cycles are locked to the phase of the command stream: a command arriving
   # within [-early, +late] of its slot is applied at once, an earlier one waits for the slot,
   # without one the cycle runs at the slot's end; so the set-point period stays within
-  # 1 ms -/+ (early + late). Narrower windows steady the set-point stream and make more
+  # 1 ms -/+ (early + late + 2 us of phase correction). Narrower windows steady the set-point stream and make more
   # commands wait a slot (README, Performance); 0 and 0: a strictly fixed-rate servo, for an
   # arm that needs one.
   phase_window_early: 0.0002         # [s] 0 .. half a period

@@ -92,8 +92,8 @@ const char* kUsage =
     "  --plotter FILE        the plotting helper (default scripts/bench_plot.py)\n"
     "  --no-loaded-cyclictest  do not run cyclictest alongside the cell\n"
     "  --rounds N            repeat the whole measurement N times (1..99, default 1) and report\n"
-    "                        each figure's median over the rounds (odd N: a target is met when\n"
-    "                        it is met in most rounds); rounds in OUT/round-K/\n"
+    "                        each figure's median over the rounds, the targets judged on the\n"
+    "                        medians; rounds in OUT/round-K/\n"
     "  --json                print every figure as one JSON object on stdout (table on stderr)\n"
     "exit code: 0 measured (targets met or not), 1 measurement failed, 2 usage";
 
@@ -126,20 +126,44 @@ Figures read_figures(const std::string& path) {
   return f;
 }
 
-/// Figure by figure, the median over `rounds` (the lower one for an even count), in the first
-/// round's order; a figure missing from a round is left out of that round's values.
+void set_figure(Figures& f, const std::string& key, double value) {
+  for (auto& [k, v] : f)
+    if (k == key) {
+      v = value;
+      return;
+    }
+  f.emplace_back(key, value);
+}
+
+/// The targets of issue 7, from the figures' ratios (so that a median's targets follow from
+/// its medians).
+void set_targets(Figures& f) {
+  set_figure(f, "target.end_to_end_p50_le_2.5x", get(f, "end_to_end.ratio_p50") <= 2.5 ? 1 : 0);
+  set_figure(f, "target.end_to_end_p99_le_3x", get(f, "end_to_end.ratio_p99") <= 3.0 ? 1 : 0);
+  for (const char* l : {"sim", "motion", "sensor"})
+    set_figure(f, std::string("target.loop_") + l + "_p99_le_1.5x",
+               get(f, std::string("loop.") + l + ".ratio_p99") <= 1.5 ? 1 : 0);
+  set_figure(f, "target.others_cpu_lt_30pct", get(f, "cpu.others_total_pct") < 30.0 ? 1 : 0);
+}
+
+/// Figure by figure, the median over `rounds` of the rounds that have it (the lower one for
+/// an even count), in order of first appearance; "ok" is the worst round's, and the targets
+/// are set again from the medians.
 Figures median_figures(const std::vector<Figures>& rounds) {
   Figures out;
-  if (rounds.empty()) return out;
-  for (const auto& [key, unused] : rounds.front()) {
-    std::vector<double> v;
-    for (const auto& r : rounds) {
-      const double x = get(r, key);
-      if (!std::isnan(x)) v.push_back(x);
+  for (const auto& r : rounds)
+    for (const auto& [key, unused] : r) {
+      if (key.rfind("target.", 0) == 0 || !std::isnan(get(out, key))) continue;
+      std::vector<double> v;
+      for (const auto& other : rounds) {
+        const double x = get(other, key);
+        if (!std::isnan(x)) v.push_back(x);
+      }
+      if (v.empty()) continue;
+      std::sort(v.begin(), v.end());
+      out.emplace_back(key, key == "ok" ? v.front() : v[(v.size() - 1) / 2]);
     }
-    std::sort(v.begin(), v.end());
-    out.emplace_back(key, v.empty() ? NAN : v[(v.size() - 1) / 2]);
-  }
+  set_targets(out);
   return out;
 }
 
@@ -808,13 +832,7 @@ int run_transport(const TransportOptions& o) {
   f.emplace_back("cpu.cell-bench_pct", 100.0 * self_cpu);
   if (under_load.ok) add_cyclictest(f, "cyclictest_under_load", under_load);
 
-  // the targets of issue 7
-  f.emplace_back("target.end_to_end_p50_le_2.5x", e.p50 <= 2.5 * two.p50 ? 1 : 0);
-  f.emplace_back("target.end_to_end_p99_le_3x", e.p99 <= 3.0 * two.p99 ? 1 : 0);
-  for (const char* l : {"sim", "motion", "sensor"})
-    f.emplace_back(std::string("target.loop_") + l + "_p99_le_1.5x",
-                   get(f, std::string("loop.") + l + ".ratio_p99") <= 1.5 ? 1 : 0);
-  f.emplace_back("target.others_cpu_lt_30pct", others < 30.0 ? 1 : 0);
+  set_targets(f);
   f.emplace_back("ok", ok && all_alive && e.n > 0 ? 1 : 0);
 
   write_figures(f, o.out_dir + "/" + o.name + ".figures");
@@ -1130,6 +1148,7 @@ int main(int argc, char** argv) {
               << std::endl;
   std::vector<Cyclictest> idle_rounds;
   std::map<std::string, std::vector<Figures>> transport_rounds;
+  std::map<std::string, std::string> last_round_dir;  // of the last round that measured it
   int rc = 0;
   for (int round = 1; round <= rounds; ++round) {
     TransportOptions round_base = base;
@@ -1190,7 +1209,10 @@ int main(int argc, char** argv) {
         return 1;
       }
       if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0)) rc = 1;
-      if (fs::exists(figures)) transport_rounds[t].push_back(read_figures(figures));
+      if (fs::exists(figures)) {
+        transport_rounds[t].push_back(read_figures(figures));
+        last_round_dir[t] = round_base.out_dir;
+      }
     }
   }
   std::map<std::string, Figures> runs;
@@ -1206,8 +1228,13 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  const std::string machine =
-      machine_description() + (rounds > 1 ? "; median of " + std::to_string(rounds) + " rounds" : "");
+  std::string machine = machine_description();
+  if (rounds > 1) {
+    machine += "; median of " + std::to_string(rounds) + " rounds";
+    for (const auto& t : done)
+      if (transport_rounds[t].size() != size_t(rounds))
+        machine += " (" + t + ": " + std::to_string(transport_rounds[t].size()) + " measured)";
+  }
   print_table(table_out, runs, done, idle, machine);
   if (json) {
     std::cout << "{\n  \"machine\": ";
@@ -1230,8 +1257,7 @@ int main(int argc, char** argv) {
   }
   if (!png.empty()) {
     std::vector<std::string> args = {"/usr/bin/python3", plotter, png};
-    const std::string last = rounds > 1 ? base.out_dir + "/round-" + std::to_string(rounds) : base.out_dir;
-    for (const auto& t : done) args.push_back(t + "=" + last + "/" + t + "_latency.csv");
+    for (const auto& t : done) args.push_back(t + "=" + last_round_dir[t] + "/" + t + "_latency.csv");
     cell::ChildProcess plot("plot", args, {}, base.out_dir + "/plot.log");
     const int st = plot.wait();
     if (!(WIFEXITED(st) && WEXITSTATUS(st) == 0)) {

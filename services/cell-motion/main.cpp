@@ -1,7 +1,7 @@
 // cell-motion: the SCARA's Cartesian servo. Takes twist or pose commands from
-// cell/robot/command, runs the fixed-rate servo (inverse kinematics, joint and workspace
-// limits, command timeout) and sends joint set-points through the configured arm driver.
-// Publishes cell/robot/state every cycle.
+// cell/robot/command, runs the servo at its rate on a grid locked to the command stream's
+// phase (inverse kinematics, joint and workspace limits, command timeout) and sends joint
+// set-points through the configured arm driver. Publishes cell/robot/state every cycle.
 
 #include <poll.h>
 #include <sys/timerfd.h>
@@ -70,8 +70,8 @@ motion::ServoCommand from_msg(const msg::MotionCommand& c) {
 // command, and so timeouts and holding. Seen with Debian's Fast DDS 2.9.1, a reader's wait
 // blocked for a second while a killed command writer was being removed: commands are taken
 // outside the cycle's lock, so the timer's cycles go on meanwhile (and the command timeout
-// stops the robot). Commands wait in a fixed ring (no allocation); when it is full, the
-// oldest is dropped (the newest wins).
+// stops the robot). Commands wait in a fixed ring (no allocation); when more than it holds
+// come at once, the oldest are dropped (the newest win).
 class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
  public:
   MotionCycle(motion::Servo& servo, drivers::ArmDriver& arm,
@@ -89,15 +89,15 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
     // cycle (staging_mutex_ is the listener's own, in case two transports' threads call it)
     std::lock_guard<std::mutex> staging(staging_mutex_);
     eprosima::fastdds::dds::SampleInfo info;
-    size_t taken = 0;
-    while (taken < kCapacity && reader->take_next_sample(&staged_[taken], &info) == cell::dds::kOk)
-      if (info.valid_data) ++taken;
+    size_t taken = 0;  // all of them, the newest kCapacity kept (staged_ is a ring too)
+    while (reader->take_next_sample(&incoming_, &info) == cell::dds::kOk)
+      if (info.valid_data) staged_[taken++ % kCapacity] = incoming_;
     if (taken == 0) return;
     const int64_t arrival = monotonic_ns();
     std::lock_guard<std::mutex> lock(mutex_);
-    for (size_t i = 0; i < taken; ++i) {
+    for (size_t i = taken > kCapacity ? taken - kCapacity : 0; i < taken; ++i) {
       const size_t slot = (head_ + size_) % kCapacity;
-      ring_[slot] = staged_[i];
+      ring_[slot] = staged_[i % kCapacity];
       arrival_ns_[slot] = arrival;
       if (size_ < kCapacity) ++size_;
       else head_ = (head_ + 1) % kCapacity;
@@ -146,7 +146,8 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
   const int timer_;
   std::mutex mutex_, staging_mutex_;
   bool running_ = false;
-  std::array<msg::MotionCommand, kCapacity> ring_, staged_;  // staged_: the listener's only
+  std::array<msg::MotionCommand, kCapacity> ring_, staged_;  // staged_, incoming_: the listener's only
+  msg::MotionCommand incoming_;
   std::array<int64_t, kCapacity> arrival_ns_{};
   msg::MotionCommand command_;
   size_t head_ = 0, size_ = 0;
@@ -156,7 +157,8 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
   uint64_t seq_ = 0;
   std::string last_reason_;
   motion::Mode last_mode_ = motion::Mode::hold;
-  LogThrottle timer_log_{std::chrono::seconds(5)};
+  LogThrottle timer_log_{std::chrono::seconds(5)}, skip_log_{std::chrono::seconds(5)};
+  uint64_t skips_logged_ = 0;
 
   int64_t next_due_ns() const { return size_ > 0 ? pacer_.due_ns(newest_arrival_ns_) : pacer_.closes_ns(); }
 
@@ -208,6 +210,11 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
     if (servo_.applied_new_command()) state_.command_applied_ns(realtime_ns());
     state_writer_.write(state_);
     pacer_.cycle_done(monotonic_ns());
+    if (pacer_.skipped() != skips_logged_ && skip_log_.allow()) {
+      skips_logged_ = pacer_.skipped();
+      log_warn("servo cycle more than a period late (the machine stalled): " + std::to_string(skips_logged_) +
+               " times so far, the grid skipped ahead");
+    }
   }
 };
 

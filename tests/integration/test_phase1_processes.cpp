@@ -190,6 +190,7 @@ TEST_F(Phase1Processes, NonFiniteJointSetPointIsRefusedByTheSimulatedArmWithAnEr
   const auto states = client_->collect_states(300ms);
   ASSERT_FALSE(states.empty());
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(states.back().pose()[i], before.pose()[i], 1e-4) << "axis " << i;
+  EXPECT_TRUE(procs_->running("cell-sim")) << "the simulated arm died of the bad set-point";
   std::ifstream log(test_log_dir() + "/cell-sim.log");
   std::stringstream text;
   text << log.rdbuf();

@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cell/kinematics/scara.hpp"
 #include "cell/sim/cell_sim.hpp"
@@ -192,6 +195,40 @@ TEST(CellSim, ResetRestoresTimeAndJoints) {
   sim.reset(q);
   EXPECT_DOUBLE_EQ(sim.time(), 0.0);
   EXPECT_LT((sim.joint_position() - q).norm(), 1e-12);
+}
+
+TEST(CellSim, ResetWithASeedRunsAsANewSimulatorWithThatSeed) {
+  // cell-eval resets one simulator per thread between trials: after a run with contacts and
+  // noise, reset(q, seed) must give what a new CellSim with that seed gives, bit for bit
+  auto scene = load();
+  SimConfig c = default_sim_config();
+  const double x = kPinsX + 0.12, y = kPinsY;
+  c.initial_joints = ik(x, y, 0.005);
+  const Joints press = ik(x, y, -0.00025);  // onto the bare table plate: contacts
+  const auto run = [&](CellSim& sim) {
+    std::vector<double> out;
+    for (int i = 0; i < 300; ++i) {
+      const double s = std::min(1.0, (i + 1) / 200.0);
+      sim.set_joint_setpoint(c.initial_joints + s * (press - c.initial_joints), Vec4::Zero());
+      sim.tick();
+      const RawReading r = sim.read_sensor();
+      for (int k = 0; k < 3; ++k) out.push_back(r.force(k));
+      for (int k = 0; k < 4; ++k) out.push_back(sim.joint_position()(k));
+    }
+    return out;
+  };
+  SimConfig c11 = c;
+  c11.seed = 11;
+  CellSim fresh(scene, c11);
+  const std::vector<double> expected = run(fresh);
+
+  c.seed = 5;
+  CellSim used(scene, c);
+  run(used);  // another seed, pressed into the plate
+  used.reset(c.initial_joints, 11);
+  const std::vector<double> after_reset = run(used);
+  ASSERT_EQ(expected.size(), after_reset.size());
+  EXPECT_EQ(std::memcmp(expected.data(), after_reset.data(), expected.size() * sizeof(double)), 0);
 }
 
 TEST(CellSim, NonFiniteSetpointIsRejected) {

@@ -34,12 +34,6 @@ int64_t monotonic_ns() {
   return to_ns(t);
 }
 
-void sleep_until_monotonic_ns(int64_t deadline_ns) {
-  const timespec t = from_ns(deadline_ns);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &t, nullptr) == EINTR) {
-  }
-}
-
 PeriodicTimer::PeriodicTimer(int64_t period_ns) : period_ns_(period_ns > 0 ? period_ns : 1) {
   next_ = from_ns(monotonic_ns() + period_ns_);
 }

@@ -1,6 +1,9 @@
 #include "cell/motion/cycle_pacer.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
 
 namespace cell::motion {
 
@@ -8,13 +11,33 @@ CyclePacerConfig cycle_pacer_config_from_config(const ConfigNode& s, double peri
   CyclePacerConfig c;
   c.period_ns = static_cast<int64_t>(period_s * 1e9);
   const double half = 0.5 * period_s;
-  c.early_ns = static_cast<int64_t>(s.number_or("phase_window_early", 0.2 * period_s, 0.0, half) * 1e9);
-  c.late_ns = static_cast<int64_t>(s.number_or("phase_window_late", half, 0.0, half) * 1e9);
+  const auto window = [&](const char* key, double fallback) {
+    const double w = s.number_or(key, fallback, 0.0, 1.0);
+    if (w > half + 1e-12) {
+      std::ostringstream m;
+      m << "must be within [0, " << half << "] s, half the servo period at rate_hz " << 1.0 / period_s << ", got " << w;
+      s.fail(key, m.str());
+    }
+    return static_cast<int64_t>(std::llround(w * 1e9));
+  };
+  c.early_ns = window("phase_window_early", 0.2 * period_s);
+  c.late_ns = window("phase_window_late", half);
   return c;
 }
 
 CyclePacer::CyclePacer(const CyclePacerConfig& config, int64_t now_ns)
     : config_(config), grid_ns_(now_ns + config.period_ns - config.late_ns) {}
+
+int64_t CyclePacer::slot_offset_ns(int64_t arrival_ns) const {
+  // Between the previous window's close and this one's opening, an arrival belongs to the
+  // nearer of the two: the offsets run over [-gap_mid, P - gap_mid), gap_mid = (P + early -
+  // late) / 2 before the grid point (half a period when early = late).
+  const int64_t p = config_.period_ns;
+  const int64_t lower = -(p + config_.early_ns - config_.late_ns) / 2;
+  int64_t offset = (arrival_ns - grid_ns_ - lower) % p;
+  if (offset < 0) offset += p;
+  return offset + lower;
+}
 
 int64_t CyclePacer::due_ns(int64_t arrival_ns) const {
   if (!locked_) return arrival_ns;
@@ -23,7 +46,7 @@ int64_t CyclePacer::due_ns(int64_t arrival_ns) const {
   // slot, it waits in this window for this slot's own command. (Run at the opening, it
   // would leave this slot's command to arrive after the cycle, to wait for the next
   // opening, and so on: every command one slot late, for good.)
-  if (arrival_ns - grid_ns_ >= -config_.period_ns / 2) return opens_ns();
+  if (arrival_ns - grid_ns_ == slot_offset_ns(arrival_ns)) return opens_ns();
   return closes_ns();
 }
 
@@ -31,12 +54,9 @@ void CyclePacer::command_applied(int64_t arrival_ns) {
   ++applied_;
   newest_ns_ = std::max(newest_ns_, arrival_ns);
   if (!locked_) return;
-  // the offset from the nearest grid point: a command that missed its window and waited for
-  // this one was late for the previous one, not early for this one
-  const int64_t p = config_.period_ns;
-  int64_t offset = (arrival_ns - grid_ns_) % p;
-  if (offset >= p / 2) offset -= p;
-  if (offset < -p / 2) offset += p;
+  // a command that missed its window and waited for this one counts as late for the
+  // previous slot, not early for this one
+  const int64_t offset = slot_offset_ns(arrival_ns);
   if (arrival_ns == newest_ns_) last_offset_ns_ = offset;
   slew_sum_ns_ += offset > 0 ? config_.slew_ns : offset < 0 ? -config_.slew_ns : 0;
 }

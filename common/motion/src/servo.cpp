@@ -193,7 +193,7 @@ SetPoint Servo::cycle(int64_t now_ns) {
     applied_new_ = true;
     command_pending_ = false;
   }
-  // The cycle may run early (as soon as a command arrives) or late (a late wake-up):
+  // The cycle may run early or late within the pacer's window, or late on a late wake-up:
   // integrate over the time actually elapsed, within [0.1, 2] periods.
   double dt = config_.period;
   if (last_cycle_ns_ != 0) {

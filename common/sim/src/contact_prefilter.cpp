@@ -112,8 +112,8 @@ int prefilter(const mjModel* m, mjData* d, int g1, int g2) {
   const mjtNum margin = std::fmax(m->geom_margin[g1], m->geom_margin[g2]);
   const mjtNum* p1 = d->geom_xpos + 3 * g1;
   const mjtNum* p2 = d->geom_xpos + 3 * g2;
-  // MuJoCo's bounding-sphere test, which it would do next anyway, is the cheapest: most
-  // candidates end here (rbound 0: a plane or height field, unbounded)
+  // MuJoCo's bounding-sphere test, which it would do next anyway, is the cheapest, so it
+  // goes first (rbound 0: a plane or height field, unbounded)
   const mjtNum r1 = m->geom_rbound[g1], r2 = m->geom_rbound[g2];
   if (r1 > 0 && r2 > 0) {
     const mjtNum dx = p1[0] - p2[0], dy = p1[1] - p2[1], dz = p1[2] - p2[2];

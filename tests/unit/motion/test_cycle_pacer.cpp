@@ -157,6 +157,19 @@ TEST(CyclePacer, AnEarlyCommandWaitsForItsWindowAndALateOneForTheNext) {
   for (size_t i = 203; i < a.size(); ++i) EXPECT_EQ(r.applied_at[i], a[i]) << "command " << i << " waited";
 }
 
+TEST(CyclePacer, WithTheDefaultWindowsALateCommandGoesWithTheNextSlotsOwn) {
+  // defaults: the window is [-0.2, +0.5] ms, so the gap between a window's close and the next
+  // one's opening is 0.3 ms; a command in its first half is late for its slot
+  CyclePacer pacer(CyclePacerConfig{}, 0);
+  std::vector<int64_t> a;
+  for (int k = 0; k < 200; ++k) a.push_back(2 * kMs + k * kMs);  // locks the grid at 2 ms + k ms
+  a.push_back(202 * kMs + 600 * kUs);  // 0.6 ms after slot 202: missed its window
+  for (int k = 203; k < 210; ++k) a.push_back(k * kMs);
+  const LoopRun r = run_loop(pacer, a, 212 * kMs);
+  EXPECT_EQ(r.applied_at[200], a[201]) << "applied with slot 203's own command, at its arrival";
+  for (size_t i = 201; i < a.size(); ++i) EXPECT_EQ(r.applied_at[i], a[i]) << "command " << i << " waited";
+}
+
 TEST(CyclePacer, ZeroWindowsMakeAStrictlyFixedRateServoAtTheStreamsPhase) {
   CyclePacer pacer(pacer_config(0, 0), 0);
   const std::vector<int64_t> a = chain_stream(5 * kMs, 2000, 250 * kUs, 3);
@@ -176,7 +189,9 @@ TEST(CyclePacer, TwoCommandsASlotKeepTheGridAtThePeriod) {
   std::vector<int64_t> a;
   for (int k = 0; k < 8000; ++k) a.push_back(5 * kMs + 300 * kUs + k * kMs / 2);
   const LoopRun r = run_loop(pacer, a, 4005 * kMs);
-  const std::vector<int64_t> p = periods(r.cycles, r.cycles.size() / 2);
+  // the second half of the stream, up to its last command
+  std::vector<int64_t> p = periods(r.cycles, r.cycles.size() / 2);
+  while (!p.empty() && r.cycles[r.cycles.size() / 2 + p.size() - 1] > a.back()) p.pop_back();
   double mean = 0;
   for (int64_t x : p) mean += double(x);
   mean /= double(p.size());
@@ -220,7 +235,8 @@ TEST(CyclePacer, ConfigurationNamesABadWindow) {
   const std::string e = test::error_of<ConfigError>(
       [&] { cycle_pacer_config_from_config(motion("  phase_window_late: 0.0006\n"), 0.001); });
   EXPECT_CONTAINS(e, "motion.phase_window_late");
-  EXPECT_CONTAINS(e, "0.0005");
+  EXPECT_CONTAINS(e, "[0, 0.0005]");
+  EXPECT_CONTAINS(e, "rate_hz 1000");
 }
 
 }  // namespace

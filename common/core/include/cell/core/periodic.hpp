@@ -14,8 +14,6 @@ namespace cell {
 int64_t realtime_ns();
 /// CLOCK_MONOTONIC now [ns]: for deadlines and intervals within one host.
 int64_t monotonic_ns();
-/// Sleeps until `deadline_ns` on CLOCK_MONOTONIC (at once if it has passed).
-void sleep_until_monotonic_ns(int64_t deadline_ns);
 
 class PeriodicTimer {
  public:

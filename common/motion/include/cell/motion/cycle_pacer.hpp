@@ -8,17 +8,19 @@
 //   - at the arrival of a command inside the window (applied at once),
 //   - at the window's opening for a command that came before it, early for this slot (it
 //     waits: the period never shrinks by more than early + late),
-//   - at the window's close without a command (the servo holds its course). A command later
-//     than that is applied in the next window, with that slot's own command (or at its
-//     close if none comes).
-// So the period stays within [P - early - late, P + early + late], whatever the chain before
+//   - at the window's close without a command (the servo holds its course). A command that
+//     comes after the close, nearer to it than to the next opening, is late for its slot: it
+//     is applied in the next window with that slot's own command (or at its close if none
+//     comes).
+// So the period stays within P -/+ (early + late + slew), whatever the chain before
 // cell-motion does; early = late = 0 is a strictly fixed-rate servo at the stream's phase.
 // The grid's phase follows the median arrival offset: each command applied moves it by
 // `slew` toward its arrival, at most `slew` a cycle (a quantile tracker: one late or early
-// command moves it by `slew` only; two commands a slot, a 2 kHz stream, balance out). Without commands for
-// `unlock_after` cycles the grid runs free at the period; the next command then re-locks it
-// at once (that one cycle may come early). A cycle later than its window by a period or more
-// (the machine stalled) skips the grid ahead rather than bunching cycles. Never allocates.
+// command moves it by `slew` only; two commands a slot, a 2 kHz stream, balance out).
+// Without commands for `unlock_after` cycles the grid runs free at the period; the next
+// command then re-locks it at once (that one cycle may come early). A cycle later than its
+// window by a period or more (the machine stalled) skips the grid ahead rather than bunching
+// cycles. Never allocates.
 
 #include <cstdint>
 
@@ -35,7 +37,8 @@ struct CyclePacerConfig {
 };
 
 /// Reads `phase_window_early` and `phase_window_late` [s] of the motion section, each in
-/// [0, period / 2] (defaults 0.2 and 0.5 periods), for a servo of `period_s`. @throw ConfigError
+/// [0, period / 2] (defaults 0.2 and 0.5 periods), for a servo of `period_s`. @throw
+/// ConfigError naming the key, the range and the rate it comes from
 CyclePacerConfig cycle_pacer_config_from_config(const ConfigNode& motion_section, double period_s);
 
 class CyclePacer {
@@ -57,7 +60,7 @@ class CyclePacer {
   void cycle_done(int64_t now_ns);
 
   bool locked() const { return locked_; }
-  /// Offset of the latest command's arrival from its grid point [ns], for statistics.
+  /// Offset of the latest command's arrival from its slot's grid point [ns] (tests, statistics).
   int64_t last_offset_ns() const { return last_offset_ns_; }
   /// Times the grid skipped whole periods because a cycle ran later than its window.
   uint64_t skipped() const { return skipped_; }
@@ -73,6 +76,9 @@ class CyclePacer {
   int applied_ = 0;
   int64_t newest_ns_ = -1;
   int64_t slew_sum_ns_ = 0;
+
+  /// The arrival's offset from the grid point of the slot it belongs to.
+  int64_t slot_offset_ns(int64_t arrival_ns) const;
 };
 
 }  // namespace cell::motion

@@ -89,9 +89,10 @@ class Servo {
   void on_joint_state(const Joints& q, const Joints& qd, int64_t now_ns);
   /// Returns true if accepted; false if rejected (robot stopped, reason set).
   bool on_command(const ServoCommand& c, int64_t now_ns);
-  /// One servo cycle: the set-point to send now. Call it every period, or earlier when a
-  /// command arrives: motion is integrated over the time since the previous cycle (0.1 to
-  /// 2 periods). Never allocates except when a fault message is written.
+  /// One servo cycle: the set-point to send now. Call it about every period (cell-motion's
+  /// CyclePacer moves a cycle within a window to meet a command's arrival): motion is
+  /// integrated over the time since the previous cycle (0.1 to 2 periods). Never allocates
+  /// except when a fault message is written.
   SetPoint cycle(int64_t now_ns);
 
   Mode mode() const { return mode_; }

@@ -5,9 +5,10 @@
 // cell's parts are rings of small boxes around thin pins, so nearly every box is a
 // candidate for every pin although few can touch; the box-capsule tests were half the cost
 // of a simulated second. The prefilter, installed as MuJoCo's contact filter, first applies
-// MuJoCo's own contype/conaffinity rule and then rejects pairs whose world-aligned bounding
-// boxes, grown by the pair's margin, do not overlap. Such a pair cannot produce a contact,
-// so the simulation is the same, step for step (tests/sim/test_contact_prefilter.cpp).
+// MuJoCo's own contype/conaffinity rule, then rejects pairs whose bounding spheres, whose
+// world-aligned bounding boxes, or whose oriented boxes (separating axes), each grown by the
+// pair's margin, are apart. Such a pair cannot produce a contact, so the simulation is the
+// same, step for step (tests/sim/test_contact_prefilter.cpp).
 
 namespace cell::sim {
 
