@@ -54,6 +54,8 @@ motion:
   # arm that needs one.
   phase_window_early: 0.0002         # [s] 0 .. half a period
   phase_window_late: 0.0005          # [s] 0 .. half a period
+  phase_lock_quantile: 0.5           # share of the commands to arrive before their slot's
+                                     # point, 0.05 .. 0.95 (0.95 with 0 / 0: most wait a little)
   workspace:
     r_min: 0.15
     r_max: 0.79

@@ -22,6 +22,7 @@ CyclePacerConfig cycle_pacer_config_from_config(const ConfigNode& s, double peri
   };
   c.early_ns = window("phase_window_early", 0.2 * period_s);
   c.late_ns = window("phase_window_late", half);
+  c.lock_quantile = s.number_or("phase_lock_quantile", 0.5, 0.05, 0.95);
   return c;
 }
 
@@ -58,7 +59,10 @@ void CyclePacer::command_applied(int64_t arrival_ns) {
   // previous slot, not early for this one
   const int64_t offset = slot_offset_ns(arrival_ns);
   if (arrival_ns == newest_ns_) last_offset_ns_ = offset;
-  slew_sum_ns_ += offset > 0 ? config_.slew_ns : offset < 0 ? -config_.slew_ns : 0;
+  const double q = config_.lock_quantile;
+  const double later = std::min(1.0, q / (1.0 - q)), earlier = std::min(1.0, (1.0 - q) / q);
+  if (offset > 0) slew_sum_ns_ += std::llround(double(config_.slew_ns) * later);
+  if (offset < 0) slew_sum_ns_ -= std::llround(double(config_.slew_ns) * earlier);
 }
 
 void CyclePacer::cycle_done(int64_t now_ns) {

@@ -170,6 +170,22 @@ TEST(CyclePacer, WithTheDefaultWindowsALateCommandGoesWithTheNextSlotsOwn) {
   for (size_t i = 201; i < a.size(); ++i) EXPECT_EQ(r.applied_at[i], a[i]) << "command " << i << " waited";
 }
 
+TEST(CyclePacer, ALockQuantileMakesThatShareOfTheCommandsComeBeforeTheirSlot) {
+  for (const double q : {0.5, 0.9}) {
+    CyclePacerConfig c = pacer_config(0, 0);  // strictly fixed rate: a late command waits a period
+    c.lock_quantile = q;
+    CyclePacer pacer(c, 0);
+    const std::vector<int64_t> a = chain_stream(5 * kMs, 20000, 250 * kUs, 5);
+    const LoopRun r = run_loop(pacer, a, 20010 * kMs);
+    // a command before its slot's grid point is applied there (a wait under half a period),
+    // one after it waits for the next
+    size_t in_time = 0, n = 0;
+    for (size_t i = 5000; i < a.size(); ++i, ++n)
+      if (r.applied_at[i] - a[i] < kMs / 2) ++in_time;
+    EXPECT_NEAR(double(in_time) / double(n), q, 0.05) << "lock quantile " << q;
+  }
+}
+
 TEST(CyclePacer, ZeroWindowsMakeAStrictlyFixedRateServoAtTheStreamsPhase) {
   CyclePacer pacer(pacer_config(0, 0), 0);
   const std::vector<int64_t> a = chain_stream(5 * kMs, 2000, 250 * kUs, 3);
@@ -232,6 +248,10 @@ TEST(CyclePacer, ConfigurationNamesABadWindow) {
   const CyclePacerConfig c = cycle_pacer_config_from_config(motion("  phase_window_early: 0.00005\n"), 0.001);
   EXPECT_EQ(c.early_ns, 50 * kUs);
   EXPECT_EQ(c.late_ns, 500 * kUs);
+  EXPECT_DOUBLE_EQ(c.lock_quantile, 0.5);
+  EXPECT_CONTAINS(test::error_of<ConfigError>(
+                      [&] { cycle_pacer_config_from_config(motion("  phase_lock_quantile: 1\n"), 0.001); }),
+                  "motion.phase_lock_quantile");
   const std::string e = test::error_of<ConfigError>(
       [&] { cycle_pacer_config_from_config(motion("  phase_window_late: 0.0006\n"), 0.001); });
   EXPECT_CONTAINS(e, "motion.phase_window_late");

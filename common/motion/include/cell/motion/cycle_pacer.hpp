@@ -14,9 +14,13 @@
 //     comes).
 // So the period stays within P -/+ (early + late + slew), whatever the chain before
 // cell-motion does; early = late = 0 is a strictly fixed-rate servo at the stream's phase.
-// The grid's phase follows the median arrival offset: each command applied moves it by
-// `slew` toward its arrival, at most `slew` a cycle (a quantile tracker: one late or early
-// command moves it by `slew` only; two commands a slot, a 2 kHz stream, balance out).
+// The grid's phase follows the `lock_quantile` of the arrival offsets (the median by
+// default): each command applied moves it toward its arrival, at most `slew` a cycle (a
+// quantile tracker: a late command moves it by slew * min(1, q / (1 - q)), an early one by
+// slew * min(1, (1 - q) / q), so that a fraction q of the commands come before the grid
+// point; two commands a slot, a 2 kHz stream, balance out). A strictly fixed-rate servo
+// locked at a high quantile (0.95, say) makes most commands wait a little rather than some
+// wait a whole period.
 // Without commands for `unlock_after` cycles the grid runs free at the period; the next
 // command then re-locks it at once (that one cycle may come early). A cycle later than its
 // window by a period or more (the machine stalled) skips the grid ahead rather than bunching
@@ -33,12 +37,14 @@ struct CyclePacerConfig {
   int64_t early_ns = 200'000;   ///< window before the locked phase
   int64_t late_ns = 500'000;    ///< window after it
   int64_t slew_ns = 2'000;      ///< phase correction per cycle
+  double lock_quantile = 0.5;   ///< fraction of the commands to arrive before the grid point
   int unlock_after = 50;        ///< cycles without a command before the grid runs free
 };
 
 /// Reads `phase_window_early` and `phase_window_late` [s] of the motion section, each in
-/// [0, period / 2] (defaults 0.2 and 0.5 periods), for a servo of `period_s`. @throw
-/// ConfigError naming the key, the range and the rate it comes from
+/// [0, period / 2] (defaults 0.2 and 0.5 periods), for a servo of `period_s`, and
+/// `phase_lock_quantile` in [0.05, 0.95] (default 0.5). @throw ConfigError naming the key,
+/// the range and, for the windows, the rate it comes from
 CyclePacerConfig cycle_pacer_config_from_config(const ConfigNode& motion_section, double period_s);
 
 class CyclePacer {
