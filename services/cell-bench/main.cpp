@@ -126,6 +126,33 @@ Figures read_figures(const std::string& path) {
   return f;
 }
 
+struct Stats {
+  size_t n = 0;
+  double p50 = NAN, p90 = NAN, p99 = NAN, p999 = NAN, max = NAN, min = NAN, mean = NAN;
+};
+
+/// Percentiles (nearest rank) of `v` [any unit]; sorts a copy.
+Stats stats_of(std::vector<double> v) {
+  Stats s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) {
+    size_t i = static_cast<size_t>(std::ceil(q * double(v.size()))) ;
+    return v[std::min(v.size() - 1, i == 0 ? 0 : i - 1)];
+  };
+  s.p50 = at(0.5);
+  s.p90 = at(0.9);
+  s.p99 = at(0.99);
+  s.p999 = at(0.999);
+  s.max = v.back();
+  s.min = v.front();
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean = sum / double(v.size());
+  return s;
+}
+
 void set_figure(Figures& f, const std::string& key, double value) {
   for (auto& [k, v] : f)
     if (k == key) {
@@ -160,38 +187,11 @@ Figures median_figures(const std::vector<Figures>& rounds) {
         if (!std::isnan(x)) v.push_back(x);
       }
       if (v.empty()) continue;
-      std::sort(v.begin(), v.end());
-      out.emplace_back(key, key == "ok" ? v.front() : v[(v.size() - 1) / 2]);
+      const Stats s = stats_of(v);  // nearest-rank p50: the lower median for an even count
+      out.emplace_back(key, key == "ok" ? s.min : s.p50);
     }
   set_targets(out);
   return out;
-}
-
-struct Stats {
-  size_t n = 0;
-  double p50 = NAN, p90 = NAN, p99 = NAN, p999 = NAN, max = NAN, min = NAN, mean = NAN;
-};
-
-/// Percentiles (nearest rank) of `v` [any unit]; sorts a copy.
-Stats stats_of(std::vector<double> v) {
-  Stats s;
-  s.n = v.size();
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  auto at = [&](double q) {
-    size_t i = static_cast<size_t>(std::ceil(q * double(v.size()))) ;
-    return v[std::min(v.size() - 1, i == 0 ? 0 : i - 1)];
-  };
-  s.p50 = at(0.5);
-  s.p90 = at(0.9);
-  s.p99 = at(0.99);
-  s.p999 = at(0.999);
-  s.max = v.back();
-  s.min = v.front();
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean = sum / double(v.size());
-  return s;
 }
 
 void add_stats(Figures& f, const std::string& key, const Stats& s) {
@@ -301,19 +301,15 @@ Cyclictest median_cyclictest(const std::vector<Cyclictest>& rounds) {
   auto median = [&](auto field) {
     std::vector<double> v;
     for (const Cyclictest* c : ok) v.push_back(double(field(*c)));
-    std::sort(v.begin(), v.end());
-    return v[(v.size() - 1) / 2];
+    return stats_of(v).p50;
   };
+  // the fields the table and the figures print
   Cyclictest m = *ok.front();
   m.lateness.n = size_t(median([](const Cyclictest& c) { return c.lateness.n; }));
   m.lateness.p50 = median([](const Cyclictest& c) { return c.lateness.p50; });
-  m.lateness.p90 = median([](const Cyclictest& c) { return c.lateness.p90; });
   m.lateness.p99 = median([](const Cyclictest& c) { return c.lateness.p99; });
-  m.lateness.p999 = median([](const Cyclictest& c) { return c.lateness.p999; });
   m.lateness.max = median([](const Cyclictest& c) { return c.lateness.max; });
-  m.lateness.mean = median([](const Cyclictest& c) { return c.lateness.mean; });
   m.late_1ms = uint64_t(median([](const Cyclictest& c) { return c.late_1ms; }));
-  m.overflows = uint64_t(median([](const Cyclictest& c) { return c.overflows; }));
   return m;
 }
 
@@ -1146,6 +1142,16 @@ int main(int argc, char** argv) {
   if (base.cyclictest.empty())
     std::cerr << "cell-bench: cyclictest not installed (Debian package rt-tests): jitter floor and its ratios skipped"
               << std::endl;
+  // the UDP run's profiles, derived once (a bad profiles file fails here, before any round)
+  std::string udp_profiles_xml;
+  if (std::find(transports.begin(), transports.end(), "udp") != transports.end()) {
+    try {
+      udp_profiles_xml = udp_profiles(read_text(base.profiles));
+    } catch (const std::exception& e) {
+      std::cerr << "cell-bench: --profiles " << base.profiles << ": " << e.what() << std::endl;
+      return 2;
+    }
+  }
   std::vector<Cyclictest> idle_rounds;
   std::map<std::string, std::vector<Figures>> transport_rounds;
   std::map<std::string, std::string> last_round_dir;  // of the last round that measured it
@@ -1178,7 +1184,7 @@ int main(int argc, char** argv) {
       o.name = t;
       if (t == "udp") {
         o.profiles = round_base.out_dir + "/profiles-udp-loopback.xml";
-        std::ofstream(o.profiles) << udp_profiles(read_text(base.profiles));
+        std::ofstream(o.profiles) << udp_profiles_xml;
       }
       const std::string figures = round_base.out_dir + "/" + t + ".figures";
       fs::remove(figures, ec);
