@@ -274,8 +274,9 @@ std::string set_sensor_yaw_in_text(const std::string& text, double alpha_deg,
   const std::string field = origin + ": sensor.sensor_yaw_deg: ";
   if (!std::isfinite(alpha_deg) || alpha_deg < -180.0 || alpha_deg > 180.0)
     throw ConfigError(field + "expected a number in [-180, 180], got " + number_text(alpha_deg));
+  YAML::Node parsed;
   try {
-    (void)YAML::Load(text);
+    parsed = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(origin + ": not valid YAML, not edited: " + e.what());
   }
@@ -300,8 +301,7 @@ std::string set_sensor_yaw_in_text(const std::string& text, double alpha_deg,
   }
   // A variant that starts from a base (cell/core/config.hpp) may not set the sensor's yaw
   // at all: the calibrated value is then added to it, overriding the base's.
-  bool has_base = false;
-  for (const auto& line : lines) has_base = has_base || body(line).compare(0, 5, "base:") == 0;
+  const bool has_base = parsed.IsMap() && parsed["base"];
   char value_text[64];
   std::snprintf(value_text, sizeof value_text, "%.6f", alpha_deg);
   std::string value = value_text;
