@@ -27,8 +27,7 @@ PHASES = {
         ("active-compliance", 4.0, True)]),
     2: ("cell-sim-phase2.yaml", None, [
         ("c-surface", 0.0, True), ("hybrid-tool", 0.0, False), ("hybrid-fixed", 0.0, False)]),
-    # the paper's dusty slide fails; in our scene it seats (see README): expected=False marks
-    # what the paper reports, a success there is printed, not counted as a demo failure
+    # the paper's dusty slide: the motor jams tilted in the bore and the task is reported failed
     3: ("cell-sim-phase3.yaml", (0.55, 0.0, 0.08, 0.0), [
         ("active-compliance", 0.0, True), ("active-compliance", 2.0, True),
         ("active-compliance", 0.0, False, "cell-sim-phase3-dust.yaml")]),

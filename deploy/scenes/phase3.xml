@@ -12,9 +12,14 @@
 
   Geometry (base frame): the seat's axis is the vertical line x = 0.55, y = 0 (the insertion
   axis); the seat's floor at z = 0.04: the motor is assembled when the TCP is there.
-    - motor (motor-local, origin = TCP): spigot = capsule radius 12 mm (the cylinder of a small
-      drain-pump motor, assumption: 24 mm), its hemispherical end a natural lead-in, 25 mm
-      to the housing; housing 50 mm across, 45 mm high (visual); key: a tab 4 mm thick
+    - motor (motor-local, origin = TCP): spigot = a turned cylinder of radius 12 mm (the
+      cylinder of a small drain-pump motor, assumption: 24 mm), flat-ended with its edge
+      broken by a 2 mm round (the lead-in), 25 mm to the housing; built as 12 vertical
+      capsules of radius 2 mm on a 10 mm circle, one facing each flat of the bore (MuJoCo
+      2.2 collides cylinders by the general convex routine, one point a pair; capsule-box is
+      exact): its envelope toward each flat is the 12 mm cylinder. The flat end matters: a
+      tilted cylinder jams in the bore once its tilt times its depth in the bore takes up the
+      clearance, while a hemispherical end would enter at any tilt. Housing 50 mm across, 45 mm high (visual); key: a tab 4 mm thick
       (along x) and 12 mm wide (along y) at x = +35 mm from the axis, 30 mm tall, reaching
       12 mm below the spigot's end (two vertical capsules of radius 2 mm at y = +-4 mm: their
       rounded ends are the tab's lead-in).
@@ -154,7 +159,18 @@
                   <body name="motor" pos="0 0 -0.07">
                     <inertial pos="0 0 0.04" mass="0.45" diaginertia="3e-4 3e-4 1.5e-4"/>
                     <site name="tcp" pos="0 0 0" size="0.002" rgba="1 0 0 1"/>
-                    <geom name="spigot" class="motor" type="capsule" size="0.012" fromto="0 0 0.012 0 0 0.025"/>
+                    <geom name="spigot0" class="motor" type="capsule" size="0.002" fromto="0.01 0 0.002 0.01 0 0.025"/>
+                    <geom name="spigot1" class="motor" type="capsule" size="0.002" fromto="0.00866025 0.005 0.002 0.00866025 0.005 0.025"/>
+                    <geom name="spigot2" class="motor" type="capsule" size="0.002" fromto="0.005 0.00866025 0.002 0.005 0.00866025 0.025"/>
+                    <geom name="spigot3" class="motor" type="capsule" size="0.002" fromto="0 0.01 0.002 0 0.01 0.025"/>
+                    <geom name="spigot4" class="motor" type="capsule" size="0.002" fromto="-0.005 0.00866025 0.002 -0.005 0.00866025 0.025"/>
+                    <geom name="spigot5" class="motor" type="capsule" size="0.002" fromto="-0.00866025 0.005 0.002 -0.00866025 0.005 0.025"/>
+                    <geom name="spigot6" class="motor" type="capsule" size="0.002" fromto="-0.01 0 0.002 -0.01 0 0.025"/>
+                    <geom name="spigot7" class="motor" type="capsule" size="0.002" fromto="-0.00866025 -0.005 0.002 -0.00866025 -0.005 0.025"/>
+                    <geom name="spigot8" class="motor" type="capsule" size="0.002" fromto="-0.005 -0.00866025 0.002 -0.005 -0.00866025 0.025"/>
+                    <geom name="spigot9" class="motor" type="capsule" size="0.002" fromto="0 -0.01 0.002 0 -0.01 0.025"/>
+                    <geom name="spigot10" class="motor" type="capsule" size="0.002" fromto="0.005 -0.00866025 0.002 0.005 -0.00866025 0.025"/>
+                    <geom name="spigot11" class="motor" type="capsule" size="0.002" fromto="0.00866025 -0.005 0.002 0.00866025 -0.005 0.025"/>
                     <geom name="housing" type="cylinder" size="0.025 0.0225" pos="0 0 0.0475" rgba="0.3 0.3 0.35 1"/>
                     <geom name="tab_a" class="motor" type="capsule" size="0.002" fromto="0.035 0.004 -0.010 0.035 0.004 0.02"/>
                     <geom name="tab_b" class="motor" type="capsule" size="0.002" fromto="0.035 -0.004 -0.010 0.035 -0.004 0.02"/>

@@ -12,9 +12,14 @@
 
   Geometry (base frame): the seat's axis is the vertical line x = 0.55, y = 0 (the insertion
   axis); the seat's floor at z = 0.04: the motor is assembled when the TCP is there.
-    - motor (motor-local, origin = TCP): spigot = capsule radius 12 mm (the cylinder of a small
-      drain-pump motor, assumption: 24 mm), its hemispherical end a natural lead-in, 25 mm
-      to the housing; housing 50 mm across, 45 mm high (visual); key: a tab 4 mm thick
+    - motor (motor-local, origin = TCP): spigot = a turned cylinder of radius 12 mm (the
+      cylinder of a small drain-pump motor, assumption: 24 mm), flat-ended with its edge
+      broken by a 2 mm round (the lead-in), 25 mm to the housing; built as 12 vertical
+      capsules of radius 2 mm on a 10 mm circle, one facing each flat of the bore (MuJoCo
+      2.2 collides cylinders by the general convex routine, one point a pair; capsule-box is
+      exact): its envelope toward each flat is the 12 mm cylinder. The flat end matters: a
+      tilted cylinder jams in the bore once its tilt times its depth in the bore takes up the
+      clearance, while a hemispherical end would enter at any tilt. Housing 50 mm across, 45 mm high (visual); key: a tab 4 mm thick
       (along x) and 12 mm wide (along y) at x = +35 mm from the axis, 30 mm tall, reaching
       12 mm below the spigot's end (two vertical capsules of radius 2 mm at y = +-4 mm: their
       rounded ends are the tab's lead-in).
@@ -154,7 +159,18 @@
                   <body name="motor" pos="0 0 -0.07">
                     <inertial pos="0 0 0.04" mass="0.45" diaginertia="3e-4 3e-4 1.5e-4"/>
                     <site name="tcp" pos="0 0 0" size="0.002" rgba="1 0 0 1"/>
-                    <geom name="spigot" class="motor" type="capsule" size="0.012" fromto="0 0 0.012 0 0 0.025"/>
+                    <geom name="spigot0" class="motor" type="capsule" size="0.002" fromto="0.01 0 0.002 0.01 0 0.025"/>
+                    <geom name="spigot1" class="motor" type="capsule" size="0.002" fromto="0.00866025 0.005 0.002 0.00866025 0.005 0.025"/>
+                    <geom name="spigot2" class="motor" type="capsule" size="0.002" fromto="0.005 0.00866025 0.002 0.005 0.00866025 0.025"/>
+                    <geom name="spigot3" class="motor" type="capsule" size="0.002" fromto="0 0.01 0.002 0 0.01 0.025"/>
+                    <geom name="spigot4" class="motor" type="capsule" size="0.002" fromto="-0.005 0.00866025 0.002 -0.005 0.00866025 0.025"/>
+                    <geom name="spigot5" class="motor" type="capsule" size="0.002" fromto="-0.00866025 0.005 0.002 -0.00866025 0.005 0.025"/>
+                    <geom name="spigot6" class="motor" type="capsule" size="0.002" fromto="-0.01 0 0.002 -0.01 0 0.025"/>
+                    <geom name="spigot7" class="motor" type="capsule" size="0.002" fromto="-0.00866025 -0.005 0.002 -0.00866025 -0.005 0.025"/>
+                    <geom name="spigot8" class="motor" type="capsule" size="0.002" fromto="-0.005 -0.00866025 0.002 -0.005 -0.00866025 0.025"/>
+                    <geom name="spigot9" class="motor" type="capsule" size="0.002" fromto="0 -0.01 0.002 0 -0.01 0.025"/>
+                    <geom name="spigot10" class="motor" type="capsule" size="0.002" fromto="0.005 -0.00866025 0.002 0.005 -0.00866025 0.025"/>
+                    <geom name="spigot11" class="motor" type="capsule" size="0.002" fromto="0.00866025 -0.005 0.002 0.00866025 -0.005 0.025"/>
                     <geom name="housing" type="cylinder" size="0.025 0.0225" pos="0 0 0.0475" rgba="0.3 0.3 0.35 1"/>
                     <geom name="tab_a" class="motor" type="capsule" size="0.002" fromto="0.035 0.004 -0.010 0.035 0.004 0.02"/>
                     <geom name="tab_b" class="motor" type="capsule" size="0.002" fromto="0.035 -0.004 -0.010 0.035 -0.004 0.02"/>
@@ -232,12 +248,17 @@
         <geom name="slot_inner_chamfer" class="part" type="box" size="0.001 0.012 0.001414"
               pos="-0.014207 0 0.038293" xyaxes="-0.7071 0 -0.7071 0 1 0"/>
         <!-- DUST (this variant only): plastic dust packed on both faces of the slot, a layer
-             0.6 mm thick on each (assumption: chips from the moulding; the paper: dusts
+             0.9 mm thick on each (assumption: chips from the moulding; the paper: dusts
              "reduce greatly the clearance"): the 0.5 mm clearance per side becomes a
-             0.1 mm interference per side, taken up by the outer wall's flexure (40000 N/m:
-             ~8 N of pinch), and dusty plastic on plastic rubs at mu = 0.8 (assumption:
-             powder-contaminated PP, above the clean 0.25). Nothing else differs. -->
-        <geom name="dust_inner" class="dust" type="box" size="0.0003 0.012 0.019" pos="-0.0122 0 0.019"/>
+             0.4 mm interference per side, taken up by the outer wall's flexure (40000 N/m:
+             ~30 N of pinch), and dusty plastic on plastic rubs at mu = 0.8 (assumption:
+             powder-contaminated PP, above the clean 0.25). Nothing else differs.
+             How thick the dust must be for the paper's failure (cell-eval, active
+             compliance, 0 to 2 mm of start error, 10 trials each): up to 0.75 mm a face the
+             motor seats (80-100 %); from 0.8 mm it jams in the bore every time, tilted by
+             the slide's bend, the deeper the thinner the dust (2.5, 4.8, 6.2 mm short of
+             the seat at 0.8, 0.9, 1.0 mm). 0.9 mm is inside that range, not at its edge. -->
+        <geom name="dust_inner" class="dust" type="box" size="0.00045 0.012 0.019" pos="-0.01205 0 0.019"/>
         <!-- outer wall, face at x = 0.5875: a cantilever flexing along x (40000 N/m) -->
         <body name="slot_outer" pos="-0.005 0 0.019">
           <inertial pos="0 0 0" mass="0.01" diaginertia="2e-6 2e-6 2e-6"/>
@@ -246,7 +267,7 @@
           <geom name="slot_outer" class="part" type="box" size="0.0025 0.012 0.019" pos="0 0 0"/>
           <geom name="slot_outer_chamfer" class="part" type="box" size="0.001 0.012 0.001414"
                 pos="-0.000793 0 0.019293" xyaxes="0.7071 0 -0.7071 0 1 0"/>
-            <geom name="dust_outer" class="dust" type="box" size="0.0003 0.012 0.019" pos="-0.0028 0 0"/>
+            <geom name="dust_outer" class="dust" type="box" size="0.00045 0.012 0.019" pos="-0.00295 0 0"/>
         </body>
       </body>
     </body>

@@ -27,6 +27,8 @@ constexpr double kSeatZ = 0.04;                ///< the seat's floor: TCP there 
 constexpr double kStartZ = 0.08;               ///< the key 8 mm above the slide's chamfer
 constexpr double kSlideTopZ = 0.060;           ///< TCP z at which the key enters the slide's chamfer + 12 mm
 constexpr double kBoreTopZ = 0.058;            ///< TCP z at which the spigot meets the seat's chamfer
+constexpr double kBoreTopStraightZ = 0.055;    ///< the top of the bore's straight part, below the chamfer
+constexpr double kDiametralClearance = 1e-4;   ///< [m] bore 24.1 mm across flats, spigot 24 mm
 constexpr uint64_t kSeed = 31;
 constexpr double kPi = 3.14159265358979323846;
 
@@ -49,7 +51,6 @@ struct Phase3Run {
   double pivot = 0.0;            ///< [rad] the motor's turn in the grasp at the end (ground truth)
   double slide = 0.0;            ///< [rad] the slide's bend at the end (ground truth)
   double drift_after = 0.0;      ///< [m] measured motion in the 0.5 s after the end
-  double max_pivot = 0.0;        ///< [rad] sampled every 10 ms during the task
 };
 
 Phase3Run run(InProcessCell& c, const char* label, double dx_mm, double dy_mm, uint64_t seed = kSeed) {
@@ -126,20 +127,33 @@ TEST(Phase3, CleanInsertsFromAFewMillimetresOfLateralError) {
   expect_clean_success(rxy);
 }
 
-TEST(Phase3, DustInTheSlide) {
+TEST(Phase3, DustInTheSlideJamsTheTiltedCylinderInTheBore) {
   const Phase3Run clean = run(clean_cell(), "clean", 0.0, 0.0);
   const Phase3Run r = run(dusty_cell(), "dusty", 0.0, 0.0);
   write_csv(r.trace, std::string(CELL_TRACE_DIR) + "/phase3_dust_0mm.csv");
-  // what reproduces: the dust's pinch needs far more vertical force through the slide, and
-  // its moment about the gripper's axis turns the motor in the grasp and bends the slide
-  std::printf("  Fz through the slide: clean %.1f N, dusty %.1f N; dusty grasp pivot %.2f deg, slide %.2f deg\n",
-              slide_fz(clean), slide_fz(r), r.pivot * 180 / kPi, r.slide * 180 / kPi);
+  const double depth = kBoreTopStraightZ - r.result.final_pose(2);  // of the spigot in the bore
+  std::printf("  Fz through the slide: clean %.1f N, dusty %.1f N; dusty: tilt %.2f deg, slide %.2f deg, "
+              "%.1f mm into the bore: tilt x depth = %.3f mm (diametral clearance %.2f mm)\n",
+              slide_fz(clean), slide_fz(r), r.pivot * 180 / kPi, r.slide * 180 / kPi, depth * 1e3,
+              std::abs(r.pivot) * depth * 1e3, kDiametralClearance * 1e3);
+  // the paper: the dust made the vertical force needed much higher than in the normal task
   EXPECT_GT(slide_fz(r), 5.0 * std::max(1.0, slide_fz(clean)));
-  EXPECT_LT(r.pivot, -0.001);
-  EXPECT_LT(r.slide, -0.001);
-  // what the paper reports and this model does not: the insertion failing. Whatever the
-  // outcome, the robot is stopped at the end and the outcome is reported.
+  // ... and, the gripper's z axis not being the slide's, a torque that bends the slide and
+  // leaves an orientation error (the motor turns in the grasp with the slide: the gripper
+  // itself stays vertical, so the grasp's turn is the motor's tilt)
+  EXPECT_LT(r.pivot, -0.005);
+  EXPECT_LT(r.slide, -0.005);
+  // ... which a translation cannot correct: the insertion fails, jammed in the bore (not in
+  // the slide, not on the seat), where the tilt across the depth reached takes up the clearance
+  // (two-point contact: depth x tilt = D - d)
+  EXPECT_EQ(r.result.state, TaskState::failed) << r.result.reason;
+  EXPECT_EQ(r.result.reason.rfind("jammed", 0), 0u) << r.result.reason;
+  EXPECT_LT(r.result.final_pose(2), kBoreTopStraightZ);
+  EXPECT_GT(r.result.final_pose(2), kSeatZ + 0.002);
+  EXPECT_GT(std::abs(r.pivot) * depth, 0.8 * kDiametralClearance);
+  // clean, the motor goes in straight
+  EXPECT_LT(std::abs(clean.pivot) * (kBoreTopStraightZ - kSeatZ), 0.2 * kDiametralClearance);
+  // reported failed with the robot stopped where it jammed
   EXPECT_EQ(r.result.final_command, control::CommandKind::stop);
   EXPECT_LT(r.drift_after, 2e-4);
-  std::printf("  dusty outcome: %s (the paper: failed)\n", to_string(r.result.state));
 }
