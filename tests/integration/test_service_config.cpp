@@ -38,9 +38,11 @@ RunResult run_with_edit(const std::string& service, const std::string& from, con
   const std::string abs_scenes = std::filesystem::path(CELL_CONFIG_FILE).parent_path().string() + "/../scenes/";
   for (auto p = config.find(scenes); p != std::string::npos; p = config.find(scenes, p + abs_scenes.size()))
     config.replace(p, scenes.size(), abs_scenes);
-  const std::string path = dir + "/" + service + ".yaml";
+  // one file per test: ctest runs the tests of one service side by side
+  const std::string name = dir + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string path = name + ".yaml";
   std::ofstream(path) << config;
-  const std::string out = dir + "/" + service + ".out";
+  const std::string out = name + ".out";
   const std::string cmd = std::string(CELL_SERVICES_DIR) + "/" + service + " --config " + path + " --domain 231 > " +
                           out + " 2>&1";
   const int status = std::system(cmd.c_str());
