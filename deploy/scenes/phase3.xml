@@ -69,7 +69,7 @@
       <!-- the motor's spigot and key: steel spigot, plastic key; friction 0.25 (plastic on
            plastic or steel, dry, as phase 1); contact time constant 0.0005 s = 2 steps,
            critically damped (as phase 1's plug: a locating fit, penetration must stay
-           far below the 0.15 mm clearance) -->
+           far below the seat's 0.05 mm radial clearance) -->
       <geom contype="1" conaffinity="2" group="0" density="1200" friction="0.25 0.005 0.0001"
             condim="3" solref="0.0005 1" solimp="0.95 0.99 0.0005" rgba="0.2 0.4 0.9 1"/>
     </default>
@@ -194,7 +194,7 @@
             rgba="0.6 0.6 0.65 1" contype="0" conaffinity="0" group="0"/>
       <!-- the manifold's body under the seat (plastic): its top is the seat's floor, z = 0.04 -->
       <geom name="seat_floor" class="part" type="box" size="0.03 0.03 0.020" pos="0 0 0.04" density="1200"/>
-      <!-- the seat: a bore of 12.15 mm across flats, 15 mm deep, 3 mm chamfer -->
+      <!-- the seat: a bore of 24.1 mm across flats (faces 12.05 mm from the axis), 15 mm deep, 3 mm chamfer -->
       <geom name="bore0" class="part" type="box" size="0.0015 0.00372879 0.0075" pos="0.01355 0 0.0675" euler="0 0 0"/>
       <geom name="borec0" class="part" type="box" size="0.001 0.00672879 0.00212132" pos="0.0142571 0 0.0757929" xyaxes="0.707107 0 -0.707107 -0 1 0"/>
       <geom name="bore1" class="part" type="box" size="0.0015 0.00372879 0.0075" pos="0.0117346 0.006775 0.0675" euler="0 0 0.523599"/>

@@ -14,7 +14,8 @@ import tempfile
 
 TRIALS = "20"
 
-# claim: (cell-eval arguments, [(strategy, offset_mm, min_rate, max_rate)], what the paper says)
+# claim: (cell-eval arguments, [(strategy, offset_mm, min_rate, max_rate[, how it fails])], what the
+# paper says); "how it fails" is the start of the row's example failure reason
 CLAIMS = {
     "phase1-guarded": (["--phase", "1", "--strategy", "guarded", "--offset-mm", "2,4"],
                        [("guarded", 2.0, 0.9, 1.0), ("guarded", 4.0, 0.0, 0.3)],
@@ -30,7 +31,7 @@ CLAIMS = {
                      [("active-compliance", 2.0, 0.9, 1.0)],
                      "2.5: the pump motor goes in with the Phase 1 algorithm, lateral errors corrected"),
     "phase3-dust": (["--phase", "3", "--variant", "dust", "--strategy", "active-compliance", "--offset-mm", "0,2"],
-                    [("active-compliance", 0.0, 0.0, 0.1), ("active-compliance", 2.0, 0.0, 0.1)],
+                    [("active-compliance", 0.0, 0.0, 0.1, "jammed"), ("active-compliance", 2.0, 0.0, 0.1, "jammed")],
                     "2.5: with plastic dust in the slide, the slide bends and the motor cannot be inserted"),
     "phase4-screw": (["--phase", "4", "--strategy", "screw", "--offset-mm", "1"],
                      [("screw", 1.0, 0.9, 1.0)],
@@ -68,7 +69,7 @@ def main():
     with open(path) as f:
         rows = list(csv.DictReader(f))
     failures = []
-    for strategy, offset, lo, hi in expected:
+    for strategy, offset, lo, hi, *how in expected:
         row = [x for x in rows if x["strategy"] == strategy and abs(float(x["offset_mm"]) - offset) < 1e-9]
         if len(row) != 1:
             failures.append("no row for %s at %.1f mm" % (strategy, offset))
@@ -79,6 +80,10 @@ def main():
             "ok    " if ok else "FAILED", strategy, offset, rate * 100, lo * 100, hi * 100,
             "" if ok else "; e.g. " + row[0]["example_failure"]))
         if not ok:
+            failures.append(strategy)
+        if how and rate < 1.0 and not row[0]["example_failure"].startswith(how[0]):
+            print("FAILED %s at %.1f mm: expected its failures to be '%s...', e.g. %s" % (
+                strategy, offset, how[0], row[0]["example_failure"]))
             failures.append(strategy)
     print("paper, " + paper)
     return 1 if failures else 0

@@ -29,6 +29,7 @@ constexpr double kSlideTopZ = 0.060;           ///< TCP z at which the key enter
 constexpr double kBoreTopZ = 0.058;            ///< TCP z at which the spigot meets the seat's chamfer
 constexpr double kBoreTopStraightZ = 0.055;    ///< the top of the bore's straight part, below the chamfer
 constexpr double kDiametralClearance = 1e-4;   ///< [m] bore 24.1 mm across flats, spigot 24 mm
+constexpr double kSpigotEdgeRound = 0.002;     ///< [m] the round of the spigot's end: full diameter above it
 constexpr uint64_t kSeed = 31;
 constexpr double kPi = 3.14159265358979323846;
 
@@ -131,26 +132,28 @@ TEST(Phase3, DustInTheSlideJamsTheTiltedCylinderInTheBore) {
   const Phase3Run clean = run(clean_cell(), "clean", 0.0, 0.0);
   const Phase3Run r = run(dusty_cell(), "dusty", 0.0, 0.0);
   write_csv(r.trace, std::string(CELL_TRACE_DIR) + "/phase3_dust_0mm.csv");
-  const double depth = kBoreTopStraightZ - r.result.final_pose(2);  // of the spigot in the bore
+  // the length of the spigot's full diameter in the bore's straight part (its end's round aside)
+  const double engaged = kBoreTopStraightZ - (r.result.final_pose(2) + kSpigotEdgeRound);
   std::printf("  Fz through the slide: clean %.1f N, dusty %.1f N; dusty: tilt %.2f deg, slide %.2f deg, "
-              "%.1f mm into the bore: tilt x depth = %.3f mm (diametral clearance %.2f mm)\n",
-              slide_fz(clean), slide_fz(r), r.pivot * 180 / kPi, r.slide * 180 / kPi, depth * 1e3,
-              std::abs(r.pivot) * depth * 1e3, kDiametralClearance * 1e3);
+              "%.1f mm of the full diameter in the bore: tilt x length = %.3f mm (diametral clearance %.2f mm)\n",
+              slide_fz(clean), slide_fz(r), r.pivot * 180 / kPi, r.slide * 180 / kPi, engaged * 1e3,
+              std::abs(r.pivot) * engaged * 1e3, kDiametralClearance * 1e3);
   // the paper: the dust made the vertical force needed much higher than in the normal task
-  EXPECT_GT(slide_fz(r), 5.0 * std::max(1.0, slide_fz(clean)));
+  EXPECT_GT(slide_fz(r), 10.0 * std::max(1.0, slide_fz(clean)));
   // ... and, the gripper's z axis not being the slide's, a torque that bends the slide and
   // leaves an orientation error (the motor turns in the grasp with the slide: the gripper
   // itself stays vertical, so the grasp's turn is the motor's tilt)
   EXPECT_LT(r.pivot, -0.005);
   EXPECT_LT(r.slide, -0.005);
   // ... which a translation cannot correct: the insertion fails, jammed in the bore (not in
-  // the slide, not on the seat), where the tilt across the depth reached takes up the clearance
-  // (two-point contact: depth x tilt = D - d)
+  // the slide, not on the seat) where the tilted cylinder touches the bore at two points, the
+  // bore's top edge and the spigot's lower edge on the other side: engaged length x tilt =
+  // D - d (small angles). A jam with less tilt, or stuck before two-point contact, fails this.
   EXPECT_EQ(r.result.state, TaskState::failed) << r.result.reason;
   EXPECT_EQ(r.result.reason.rfind("jammed", 0), 0u) << r.result.reason;
   EXPECT_LT(r.result.final_pose(2), kBoreTopStraightZ);
   EXPECT_GT(r.result.final_pose(2), kSeatZ + 0.002);
-  EXPECT_GT(std::abs(r.pivot) * depth, 0.8 * kDiametralClearance);
+  EXPECT_NEAR(std::abs(r.pivot) * engaged, kDiametralClearance, 0.25 * kDiametralClearance);
   // clean, the motor goes in straight
   EXPECT_LT(std::abs(clean.pivot) * (kBoreTopStraightZ - kSeatZ), 0.2 * kDiametralClearance);
   // reported failed with the robot stopped where it jammed
