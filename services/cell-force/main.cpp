@@ -48,31 +48,19 @@ class ForceService : public eprosima::fastdds::dds::DataReaderListener {
         commands_(p, topics::kRobotCommand, qos::kCommandWriter),
         status_writer_(p, topics::kTaskStatus, qos::kStatusWriter),
         control_writer_(p, topics::kControlState, qos::kStreamWriter),
-        trajectories_(p, topics::kTrajectory, qos::kStatusReader) {
+        trajectories_(p, topics::kTrajectory, qos::kStatusReader),
+        wrenches_(p, topics::kWrench, qos::kStreamReader) {
     status_.state(msg::TASK_IDLE);
     publish_status();
-    // Last: the listener may run from within the reader's creation on (Fast DDS's thread
-    // starts as soon as a writer matches), and does nothing until the reader is stored.
-    auto wrenches = std::make_unique<cell::dds::Reader<msg::WrenchPubSubType>>(p, topics::kWrench, qos::kStreamReader, this);
-    std::lock_guard<std::mutex> lock(mutex_);
-    wrenches_ = std::move(wrenches);
-  }
-  ~ForceService() override {
-    // a callback already running returns at the lock; the reader's deletion waits for it
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      closing_ = true;
-    }
-    wrenches_.reset();
+    wrenches_.set_listener(this);  // built: from now on each wrench runs the control step
   }
 
   // Fast DDS's thread, a wrench sample arrived: the control step, at once.
   void on_data_available(eprosima::fastdds::dds::DataReader*) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (closing_ || !wrenches_) return;
     // A sample flagged stale or untared is no measurement: the task holds still as if
     // none had come, and fails once the last good one is older than the deadline.
-    if (wrenches_->take_latest(incoming_) == 0 || (incoming_.flags() & (msg::WRENCH_STALE | msg::WRENCH_UNTARED)))
+    if (wrenches_.take_latest(incoming_) == 0 || (incoming_.flags() & (msg::WRENCH_STALE | msg::WRENCH_UNTARED)))
       return;
     const int64_t now = monotonic_ns();
     wrench_ = incoming_;
@@ -317,7 +305,6 @@ class ForceService : public eprosima::fastdds::dds::DataReaderListener {
 
   control::ForceConfig config_;
   std::mutex mutex_;
-  bool closing_ = false;  ///< set before the wrench reader goes: no callback touches it then
   cell::dds::Reader<msg::RobotStatePubSubType> states_;
   cell::dds::Reader<msg::TaskRequestPubSubType> requests_;
   cell::dds::Writer<msg::MotionCommandPubSubType> commands_;
@@ -337,7 +324,7 @@ class ForceService : public eprosima::fastdds::dds::DataReaderListener {
   int64_t wrench_rx_ns_ = 0, state_rx_ns_ = 0, status_ns_ = 0, start_stamp_ns_ = 0, command_ns_ = 0;
   int64_t wrench_rx_realtime_ns_ = 0;
   uint64_t command_seq_ = 0, first_command_seq_ = 0, status_seq_ = 0;
-  std::unique_ptr<cell::dds::Reader<msg::WrenchPubSubType>> wrenches_;  // last: destroyed first
+  cell::dds::Reader<msg::WrenchPubSubType> wrenches_;  // last (see cell::dds::Reader)
 };
 
 int run(const ServiceArgs& args) {

@@ -110,6 +110,12 @@ class Writer {
 };
 
 /// A typed reader. `profile` is a data_reader profile name of the XML file.
+///
+/// A listener runs on Fast DDS's receiving thread, from the moment it is attached until the
+/// reader is deleted (the deletion waits for a call in progress). So the services follow one
+/// rule: attach the listener once everything it uses is built (set_listener at the end of
+/// the constructor, or a reader constructed after its listener), and declare the reader after
+/// everything the listener uses, so that it is destroyed first.
 template <class PST>
 class Reader {
  public:
