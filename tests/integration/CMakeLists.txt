@@ -33,6 +33,9 @@ cell_integration_test(integration_service_config SOURCES test_service_config.cpp
   LIBS cell::warnings SERVICES ${cell_services})
 cell_integration_test(integration_learning SOURCES test_learning_processes.cpp
   LIBS cell::dds cell::learning cell::warnings SERVICES ${cell_services} cell-learn SERIAL TIMEOUT 180)
+# the ATI Net F/T driver against a fake sensor on the loopback, alone and in cell-sensor
+cell_integration_test(integration_netft SOURCES test_netft_driver.cpp
+  LIBS cell::drivers cell::dds cell::warnings SERVICES cell-sensor TIMEOUT 60)
 cell_integration_test(integration_phase2 SOURCES test_phase2_processes.cpp
   LIBS cell::dds cell::evaluation cell::warnings SERVICES ${cell_services} SERIAL TIMEOUT 300)
 

@@ -25,3 +25,5 @@ cell_unit_test(unit_c_surface       control/test_c_surface.cpp          cell::co
 cell_unit_test(unit_no_allocation   test_no_allocation.cpp              cell::motion cell::sensing cell::control)
 cell_unit_test(unit_screw           control/test_screw.cpp              cell::control)
 cell_unit_test(unit_follow control/test_follow.cpp cell::control cell::learning)
+cell_unit_test(unit_netft          drivers/test_netft.cpp              cell::drivers)
+target_compile_definitions(unit_netft PRIVATE CELL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config")

@@ -1,12 +1,14 @@
 #include <stdexcept>
 
 #include "cell/drivers/drivers.hpp"
+#include "cell/drivers/netft.hpp"
 #include "sim_drivers.hpp"
 
 namespace cell::drivers {
 
 std::unique_ptr<ForceSensorDriver> make_force_sensor(const ConfigNode& section, const DriverContext& ctx) {
-  const std::string driver = section.text("driver", {"sim"});
+  const std::string driver = section.text("driver", {"sim", "netft"});
+  if (driver == "netft") return std::make_unique<netft::Sensor>(netft::config_from_config(section));
   if (!ctx.participant) throw std::runtime_error("the sim force sensor driver needs a DDS participant");
   return std::make_unique<SimForceSensor>(*ctx.participant);
 }

@@ -1,6 +1,6 @@
 #pragma once
 // Device interfaces of the cell and the factory that builds a driver from configuration
-// (`driver: sim | ...`). Control code only sees these interfaces, never which driver
+// (`driver: sim | netft`, see netft.hpp). Control code only sees these interfaces, never which driver
 // is behind them.
 
 #include <chrono>

@@ -1,0 +1,284 @@
+// The ATI Net F/T driver against a fake sensor on the loopback: a UDP socket that answers
+// the RDT start request with records as the sensor would. The driver: the stream started
+// and stopped, readings scaled by the calibration's counts, malformed, faulted and late
+// records dropped and counted, the sensor's absence an error naming it; then cell-sensor
+// configured with `driver: netft` publishing the tared, rotated wrench on DDS.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cell/core/periodic.hpp"
+#include "cell/drivers/netft.hpp"
+#include "support/cell_processes.hpp"
+
+using namespace cell;
+using namespace cell::drivers;
+
+namespace {
+
+/// A Net F/T on 127.0.0.1, on a port of its own.
+class FakeNetFt {
+ public:
+  FakeNetFt() {
+    fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = 0;
+    EXPECT_EQ(bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    socklen_t len = sizeof a;
+    getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
+    port_ = ntohs(a.sin_port);
+  }
+  ~FakeNetFt() { ::close(fd_); }
+  uint16_t port() const { return port_; }
+
+  /// The next request from a client, at most `timeout`; the client becomes the one records go to.
+  std::optional<std::array<uint8_t, 8>> wait_request(std::chrono::milliseconds timeout) {
+    pollfd p{fd_, POLLIN, 0};
+    if (poll(&p, 1, static_cast<int>(timeout.count())) <= 0) return std::nullopt;
+    std::array<uint8_t, 16> buf{};
+    socklen_t len = sizeof client_;
+    const ssize_t n = recvfrom(fd_, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&client_), &len);
+    if (n != 8) return std::nullopt;
+    std::array<uint8_t, 8> out{};
+    std::copy(buf.begin(), buf.begin() + 8, out.begin());
+    return out;
+  }
+
+  void send_raw(const uint8_t* data, std::size_t size) {
+    sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(&client_), sizeof client_);
+  }
+  void send_record(uint32_t rdt_sequence, const std::array<int32_t, 6>& counts, uint32_t status = 0) {
+    uint8_t b[36];
+    const uint32_t words[3] = {rdt_sequence, rdt_sequence * 4, status};
+    for (int w = 0; w < 9; ++w) {
+      const uint32_t v = w < 3 ? words[w] : static_cast<uint32_t>(counts[w - 3]);
+      for (int i = 0; i < 4; ++i) b[4 * w + i] = uint8_t(v >> (24 - 8 * i));
+    }
+    send_raw(b, sizeof b);
+  }
+
+ private:
+  int fd_ = -1;
+  uint16_t port_ = 0;
+  sockaddr_in client_{};
+};
+
+const std::array<uint8_t, 8> kStart{0x12, 0x34, 0x00, 0x02, 0, 0, 0, 0};
+const std::array<uint8_t, 8> kStop{0x12, 0x34, 0x00, 0x00, 0, 0, 0, 0};
+
+netft::Config config_for(const FakeNetFt& fake) {
+  netft::Config c;
+  c.address = "127.0.0.1";
+  c.port = fake.port();
+  c.counts_per_force = 1000000;  // as a Net F/T Gamma's default calibration
+  c.counts_per_torque = 1000;
+  c.first_record_timeout = 2.0;
+  return c;
+}
+
+std::array<int32_t, 6> counts_of(int k) { return {1000000 * k, -500000, 250000, 1000 * k, 0, -2000}; }
+
+}  // namespace
+
+TEST(NetFtDriver, StartsTheStreamAndReadsScaledReadingsInOrder) {
+  FakeNetFt fake;
+  std::thread device([&] {
+    const auto request = fake.wait_request(std::chrono::seconds(5));
+    ASSERT_TRUE(request.has_value());
+    EXPECT_EQ(*request, kStart);
+    for (int k = 0; k < 5; ++k) fake.send_record(100 + k, counts_of(k));
+  });
+  netft::Sensor sensor(config_for(fake));
+  device.join();
+  const int64_t now = realtime_ns();
+  for (int k = 0; k < 5; ++k) {
+    RawSample s;
+    ASSERT_TRUE(sensor.read(s, std::chrono::seconds(1))) << "reading " << k;
+    EXPECT_EQ(s.seq, 100u + k);
+    EXPECT_DOUBLE_EQ(s.reading.force(0), 1.0 * k);
+    EXPECT_DOUBLE_EQ(s.reading.force(1), -0.5);
+    EXPECT_DOUBLE_EQ(s.reading.force(2), 0.25);
+    EXPECT_DOUBLE_EQ(s.reading.torque(0), 1.0 * k);
+    EXPECT_DOUBLE_EQ(s.reading.torque(2), -2.0);
+    EXPECT_LT(std::abs(s.stamp_ns - now), 2000000000) << "stamped at reception, on CLOCK_REALTIME";
+  }
+  RawSample none;
+  EXPECT_FALSE(sensor.read(none, std::chrono::milliseconds(50))) << "nothing more was sent";
+  EXPECT_EQ(sensor.delivered(), 5u);
+  EXPECT_EQ(sensor.lost(), 0u);
+}
+
+TEST(NetFtDriver, DropsMalformedFaultedAndLateRecordsAndCountsTheLostOnes) {
+  FakeNetFt fake;
+  std::thread device([&] {
+    ASSERT_TRUE(fake.wait_request(std::chrono::seconds(5)).has_value());
+    fake.send_record(1, counts_of(1));
+    const uint8_t junk[20] = {};
+    fake.send_raw(junk, sizeof junk);                     // not a record
+    fake.send_record(2, counts_of(2), 0x80000000u);       // the sensor reports a fault
+    fake.send_record(3, counts_of(3));
+    fake.send_record(2, counts_of(2));                    // older than the newest
+    fake.send_record(5, counts_of(5));                    // 4 lost
+  });
+  netft::Sensor sensor(config_for(fake));
+  device.join();
+  std::vector<uint64_t> seqs;
+  RawSample s;
+  while (sensor.read(s, std::chrono::milliseconds(200))) seqs.push_back(s.seq);
+  EXPECT_EQ(seqs, (std::vector<uint64_t>{1, 3, 5}));
+  EXPECT_EQ(sensor.rejected(), 3u);
+  EXPECT_EQ(sensor.lost(), 2u) << "2 (faulted, never valid) and 4";
+}
+
+TEST(NetFtDriver, DeliversOnItsOwnThreadAndStopsTheStreamWhenDestroyed) {
+  FakeNetFt fake;
+  std::mutex m;
+  std::vector<uint64_t> seqs;
+  {
+    std::thread device([&] {
+      ASSERT_TRUE(fake.wait_request(std::chrono::seconds(5)).has_value());
+      fake.send_record(0, counts_of(0));
+    });
+    netft::Sensor sensor(config_for(fake));
+    device.join();
+    ASSERT_TRUE(sensor.deliver_to([&](const RawSample& r) {
+      std::lock_guard<std::mutex> lock(m);
+      seqs.push_back(r.seq);
+    }));
+    for (uint32_t k = 1; k < 200; ++k) {
+      fake.send_record(k, counts_of(1));
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (std::chrono::steady_clock::now() < until) {
+      {
+        std::lock_guard<std::mutex> lock(m);
+        if (seqs.size() == 200) break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }  // destroyed: the stream is stopped
+  const auto request = fake.wait_request(std::chrono::seconds(2));
+  ASSERT_TRUE(request.has_value()) << "no stop request";
+  EXPECT_EQ(*request, kStop);
+  std::lock_guard<std::mutex> lock(m);
+  ASSERT_EQ(seqs.size(), 200u);
+  for (uint64_t k = 0; k < seqs.size(); ++k) EXPECT_EQ(seqs[k], k);
+}
+
+TEST(NetFtDriver, WarnsWhenTheSensorStreamsAtAnotherRateThanConfigured) {
+  FakeNetFt fake;
+  netft::Config c = config_for(fake);
+  c.rate_hz = 1000;
+  std::thread device([&] {
+    ASSERT_TRUE(fake.wait_request(std::chrono::seconds(5)).has_value());
+    PeriodicTimer timer(2000000);  // 500 Hz
+    for (uint32_t k = 0; k < 1250; ++k) {
+      fake.send_record(k, counts_of(1));
+      timer.wait();
+    }
+  });
+  testing::internal::CaptureStderr();
+  {
+    netft::Sensor sensor(c);
+    RawSample s;
+    while (sensor.read(s, std::chrono::milliseconds(200))) {
+    }
+  }
+  const std::string log = testing::internal::GetCapturedStderr();
+  device.join();
+  EXPECT_NE(log.find("netft: records arrive at"), std::string::npos) << log;
+  EXPECT_NE(log.find("sensor.rate_hz is 1000"), std::string::npos) << log;
+}
+
+TEST(NetFtDriver, ASilentOrUnknownSensorIsAnErrorNamingIt) {
+  FakeNetFt silent;  // bound, never answers
+  netft::Config c = config_for(silent);
+  c.first_record_timeout = 0.2;
+  try {
+    netft::Sensor sensor(c);
+    FAIL() << "constructed without a record from the sensor";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("127.0.0.1:" + std::to_string(silent.port())), std::string::npos) << what;
+    EXPECT_NE(what.find("no RDT record"), std::string::npos) << what;
+  }
+  c.address = "no-such-sensor.invalid";
+  try {
+    netft::Sensor sensor(c);
+    FAIL() << "resolved an .invalid name";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot resolve no-such-sensor.invalid"), std::string::npos) << e.what();
+  }
+}
+
+// cell-sensor with the real driver: tares on the first readings, then publishes the load
+// rotated by the configured sensor yaw into the robot frame, on the DDS wrench topic.
+TEST(NetFtDriver, CellSensorPublishesTheTaredWrenchFromANetFt) {
+  FakeNetFt fake;
+  const std::string dir = std::string(CELL_TEST_LOG_DIR) + "/NetFtDriver.CellSensorPublishesTheTaredWrenchFromANetFt";
+  std::filesystem::create_directories(dir);
+  const std::string config = dir + "/cell-netft.yaml";
+  std::ofstream(config) << "base: " << CELL_CONFIG_FILE << "\n"
+                        << "sensor:\n  driver: netft\n  sensor_yaw_deg: 30.0\n  tare_samples: 50\n"
+                        << "  netft:\n    address: 127.0.0.1\n    port: " << fake.port() << "\n"
+                        << "    counts_per_force: 1000000\n    counts_per_torque: 1000000\n";
+  test::CellProcesses cell(CELL_SERVICES_DIR, config, dir);
+  cell.start("cell-sensor");
+  ASSERT_TRUE(fake.wait_request(std::chrono::seconds(10)).has_value()) << "cell-sensor sent no start request";
+  std::atomic<bool> loaded{false}, done{false};
+  std::thread device([&] {
+    // 1 kHz: a bias of (2, -1, 7) N while cell-sensor tares, then 5 N more along the sensor's x
+    PeriodicTimer timer(1000000);
+    for (uint32_t k = 0; !done; ++k) {
+      timer.wait();
+      const int32_t fx = loaded ? 7000000 : 2000000;
+      fake.send_record(k, {fx, -1000000, 7000000, 0, 0, 0});
+    }
+  });
+  cell::dds::Participant participant(cell.domain(), "netft-test");
+  cell::dds::Reader<msg::WrenchPubSubType> wrenches(participant, topics::kWrench, qos::kStreamReader);
+  msg::Wrench w;
+  const auto wait_for = [&](auto&& pred, std::chrono::seconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < until) {
+      if (wrenches.wait(std::chrono::milliseconds(50)))
+        while (wrenches.take(w))
+          if (pred(w)) return true;
+    }
+    return false;
+  };
+  const bool tared = wait_for([](const msg::Wrench& s) { return s.flags() == 0; }, std::chrono::seconds(10));
+  EXPECT_TRUE(tared) << "no unflagged (tared) wrench";
+  if (tared) {
+    EXPECT_LT(std::hypot(w.force()[0], w.force()[1], w.force()[2]), 0.5) << "the bias is taken out";
+    loaded = true;
+    // 5 N along the sensor's x, the sensor turned 30 deg about z: (4.33, 2.5, 0) N in the robot frame
+    const bool settled = wait_for(
+        [](const msg::Wrench& s) { return s.flags() == 0 && std::abs(s.force()[0] - 4.330) < 0.05; },
+        std::chrono::seconds(5));
+    EXPECT_TRUE(settled) << "last wrench (" << w.force()[0] << ", " << w.force()[1] << ", " << w.force()[2] << ")";
+    EXPECT_NEAR(w.force()[1], 2.5, 0.05);
+    EXPECT_NEAR(w.force()[2], 0.0, 0.05);
+  }
+  done = true;
+  device.join();
+  const auto codes = cell.stop_all();
+  EXPECT_EQ(codes.at("cell-sensor"), 0) << "cell-sensor's exit status";
+  EXPECT_EQ(fake.wait_request(std::chrono::seconds(2)), kStop) << "cell-sensor did not stop the stream";
+}

@@ -1,0 +1,114 @@
+// The ATI Net F/T RDT protocol's pure parts: the request and record layouts (big-endian, as
+// the ATI manual gives them), the driver's configuration, and the 32-bit sequence's gaps,
+// duplicates and wrap-around. The driver over a socket: tests/integration/test_netft_driver.cpp.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cell/drivers/netft.hpp"
+
+using namespace cell;
+using namespace cell::drivers::netft;
+
+TEST(NetFtRequest, IsTheHeaderTheCommandAndTheSampleCountBigEndian) {
+  const auto start = encode_request(Command::start_realtime_streaming, 0);
+  const std::array<uint8_t, 8> expected_start{0x12, 0x34, 0x00, 0x02, 0, 0, 0, 0};
+  EXPECT_EQ(start, expected_start);
+  const auto stop = encode_request(Command::stop_streaming, 0x01020304);
+  const std::array<uint8_t, 8> expected_stop{0x12, 0x34, 0x00, 0x00, 0x01, 0x02, 0x03, 0x04};
+  EXPECT_EQ(stop, expected_stop);
+}
+
+TEST(NetFtRecord, DecodesTheSequencesStatusAndSignedCounts) {
+  const uint8_t bytes[36] = {0x00, 0x00, 0x01, 0x00,   // rdt_sequence 256
+                             0x00, 0x01, 0x00, 0x00,   // ft_sequence 65536
+                             0x80, 0x00, 0x00, 0x01,   // status
+                             0x00, 0x0f, 0x42, 0x40,   // Fx 1000000
+                             0xff, 0xf0, 0xbd, 0xc0,   // Fy -1000000
+                             0x00, 0x00, 0x00, 0x00,   // Fz 0
+                             0x7f, 0xff, 0xff, 0xff,   // Tx INT32_MAX
+                             0x80, 0x00, 0x00, 0x00,   // Ty INT32_MIN
+                             0xff, 0xff, 0xff, 0xff};  // Tz -1
+  Record r;
+  ASSERT_TRUE(decode_record(bytes, sizeof bytes, r));
+  EXPECT_EQ(r.rdt_sequence, 256u);
+  EXPECT_EQ(r.ft_sequence, 65536u);
+  EXPECT_EQ(r.status, 0x80000001u);
+  const std::array<int32_t, 6> counts{1000000, -1000000, 0, 2147483647, -2147483647 - 1, -1};
+  EXPECT_EQ(r.counts, counts);
+}
+
+TEST(NetFtRecord, AnyOtherSizeIsRefused) {
+  uint8_t bytes[64] = {};
+  Record r;
+  EXPECT_FALSE(decode_record(bytes, 35, r));
+  EXPECT_FALSE(decode_record(bytes, 37, r));
+  EXPECT_FALSE(decode_record(bytes, 0, r));
+  EXPECT_TRUE(decode_record(bytes, 36, r));
+}
+
+namespace {
+ConfigNode sensor_section(const std::string& netft) {
+  return ConfigNode::parse("sensor:\n  rate_hz: 7000\n  netft:\n" + netft, "test.yaml").section("sensor");
+}
+}  // namespace
+
+TEST(NetFtConfig, ReadsTheSubsectionWithThePortDefaulted) {
+  const Config c = config_from_config(
+      sensor_section("    address: 192.168.1.1\n    counts_per_force: 1000000\n    counts_per_torque: 1000\n"));
+  EXPECT_EQ(c.address, "192.168.1.1");
+  EXPECT_EQ(c.port, kDefaultPort);
+  EXPECT_EQ(c.counts_per_force, 1e6);
+  EXPECT_EQ(c.counts_per_torque, 1e3);
+  EXPECT_EQ(c.rate_hz, 7000.0);
+}
+
+TEST(NetFtConfig, BadValuesAreRefusedNamingTheKeyAndTheRange) {
+  try {
+    config_from_config(sensor_section("    address: 10.0.0.2\n    counts_per_force: 0\n    counts_per_torque: 1000\n"));
+    FAIL() << "a zero counts_per_force was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sensor.netft.counts_per_force"), std::string::npos) << e.what();
+  }
+  try {
+    config_from_config(
+        sensor_section("    address: 10.0.0.2\n    port: 70000\n    counts_per_force: 1\n    counts_per_torque: 1\n"));
+    FAIL() << "port 70000 was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sensor.netft.port"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("65535"), std::string::npos) << e.what();
+  }
+  try {
+    config_from_config(sensor_section(
+        "    address: 10.0.0.2\n    counts_per_force: 1\n    counts_per_torque: 1\n    count_per_torque: 1\n"));
+    FAIL() << "a misspelt key was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("count_per_torque"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(config_from_config(sensor_section("    counts_per_force: 1\n    counts_per_torque: 1\n")),
+               ConfigError);  // no address
+}
+
+TEST(NetFtSequence, CountsGapsDropsDuplicatesAndLateRecordsAndCrossesTheWrap) {
+  SequenceTracker t;
+  using V = SequenceTracker::Verdict;
+  EXPECT_EQ(t.track(0xfffffffdu), V::first);
+  EXPECT_EQ(t.track(0xfffffffeu), V::next);
+  EXPECT_EQ(t.track(0xfffffffeu), V::old);  // a duplicate
+  EXPECT_EQ(t.track(0x00000001u), V::after_gap);  // across the wrap, 0xffffffff and 0 lost
+  EXPECT_EQ(t.lost(), 2u);
+  EXPECT_EQ(t.sequence(), 0xfffffffdull + 4);  // keeps counting past 2^32
+  EXPECT_EQ(t.track(0x00000000u), V::old);  // arrived after a newer one
+  EXPECT_EQ(t.track(0x00000002u), V::next);
+  EXPECT_EQ(t.lost(), 2u);
+}
+
+TEST(NetFtConfig, TheExampleConfigurationIsValid) {
+  const ConfigNode root = ConfigNode::load_file(std::string(CELL_CONFIG_DIR) + "/cell-netft.yaml");
+  const ConfigNode sensor = root.section("sensor");
+  EXPECT_EQ(sensor.text("driver", {"sim", "netft"}), "netft");
+  const Config c = config_from_config(sensor);
+  EXPECT_EQ(c.address, "192.168.1.1");
+  EXPECT_EQ(c.port, kDefaultPort);
+  EXPECT_EQ(c.rate_hz, 1000.0);
+}
