@@ -8,6 +8,12 @@ sensor:
   driver: netft
   rate_hz: 1000                      # set the sensor's RDT output rate to this (its web page)
   sensor_yaw_deg: 0.0                # the mounting rotation: measure it with cell-calibrate
+  # the transducer's rated ranges, from its calibration (here an ATI Gamma SI-130-10: 130 N
+  # along x and y, 10 N*m; one value for the three channels, so the smallest): beyond them
+  # a reading is flagged saturated
+  force_range: 130                   # [N]
+  torque_range: 10                   # [N*m]
+  stale_timeout: 0.01                # [s] 10 periods: a real sensor on a wired link
   netft:
     address: 192.168.1.1             # the sensor's factory address
     port: 49152                      # RDT's port
@@ -16,3 +22,6 @@ sensor:
     counts_per_force: 1000000        # [counts/N]
     counts_per_torque: 1000000       # [counts/(N*m)]
     first_record_timeout: 1.0        # [s] cell-sensor exits with an error if the stream does not start
+    # status bits that make a record a fault (dropped): all of them. With threshold
+    # monitoring set up on the sensor, take out the bit it latches (see its manual).
+    fault_status_mask: 0xffffffff

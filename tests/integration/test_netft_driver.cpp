@@ -1,8 +1,9 @@
 // The ATI Net F/T driver against a fake sensor on the loopback: a UDP socket that answers
 // the RDT start request with records as the sensor would. The driver: the stream started
 // and stopped, readings scaled by the calibration's counts, malformed, faulted and late
-// records dropped and counted, the sensor's absence an error naming it; then cell-sensor
-// configured with `driver: netft` publishing the tared, rotated wrench on DDS.
+// records dropped and counted, the sensor's absence an error naming it, a silent sensor
+// asked again; then cell-sensor configured with `driver: netft` publishing the tared,
+// rotated wrench on DDS, and flagging it stale when the sensor reports faults.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -59,6 +60,17 @@ class FakeNetFt {
     return out;
   }
 
+  /// Waits for `request`, skipping others (start requests sent again); false on timeout.
+  bool wait_for(const std::array<uint8_t, 8>& request, std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+      if (left.count() <= 0) return false;
+      const auto r = wait_request(left);
+      if (r && *r == request) return true;
+    }
+  }
+
   void send_raw(const uint8_t* data, std::size_t size) {
     sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(&client_), sizeof client_);
   }
@@ -103,24 +115,32 @@ TEST(NetFtDriver, StartsTheStreamAndReadsScaledReadingsInOrder) {
     EXPECT_EQ(*request, kStart);
     for (int k = 0; k < 5; ++k) fake.send_record(100 + k, counts_of(k));
   });
-  netft::Sensor sensor(config_for(fake));
-  device.join();
-  const int64_t now = realtime_ns();
-  for (int k = 0; k < 5; ++k) {
-    RawSample s;
-    ASSERT_TRUE(sensor.read(s, std::chrono::seconds(1))) << "reading " << k;
-    EXPECT_EQ(s.seq, 100u + k);
-    EXPECT_DOUBLE_EQ(s.reading.force(0), 1.0 * k);
-    EXPECT_DOUBLE_EQ(s.reading.force(1), -0.5);
-    EXPECT_DOUBLE_EQ(s.reading.force(2), 0.25);
-    EXPECT_DOUBLE_EQ(s.reading.torque(0), 1.0 * k);
-    EXPECT_DOUBLE_EQ(s.reading.torque(2), -2.0);
-    EXPECT_LT(std::abs(s.stamp_ns - now), 2000000000) << "stamped at reception, on CLOCK_REALTIME";
+  {
+    netft::Sensor sensor(config_for(fake));
+    device.join();
+    // read 80 ms after they came: each is stamped when the kernel received it, not when read
+    std::this_thread::sleep_for(std::chrono::milliseconds(80));
+    const int64_t read_start = realtime_ns();
+    for (int k = 0; k < 5; ++k) {
+      RawSample s;
+      ASSERT_TRUE(sensor.read(s, std::chrono::seconds(1))) << "reading " << k;
+      EXPECT_EQ(s.seq, 100u + k);
+      EXPECT_DOUBLE_EQ(s.reading.force(0), 1.0 * k);
+      EXPECT_DOUBLE_EQ(s.reading.force(1), -0.5);
+      EXPECT_DOUBLE_EQ(s.reading.force(2), 0.25);
+      EXPECT_DOUBLE_EQ(s.reading.torque(0), 1.0 * k);
+      EXPECT_DOUBLE_EQ(s.reading.torque(2), -2.0);
+      if (k > 0) {  // the first was received by the constructor, also early
+        EXPECT_LT(s.stamp_ns, read_start - 50000000) << "stamped when read, not when received";
+        EXPECT_GT(s.stamp_ns, read_start - 5000000000LL);
+      }
+    }
+    RawSample none;
+    EXPECT_FALSE(sensor.read(none, std::chrono::milliseconds(50))) << "nothing more was sent";
+    EXPECT_EQ(sensor.delivered(), 5u);
+    EXPECT_EQ(sensor.lost(), 0u);
   }
-  RawSample none;
-  EXPECT_FALSE(sensor.read(none, std::chrono::milliseconds(50))) << "nothing more was sent";
-  EXPECT_EQ(sensor.delivered(), 5u);
-  EXPECT_EQ(sensor.lost(), 0u);
+  EXPECT_TRUE(fake.wait_for(kStop, std::chrono::seconds(2))) << "no stop request when destroyed";
 }
 
 TEST(NetFtDriver, DropsMalformedFaultedAndLateRecordsAndCountsTheLostOnes) {
@@ -141,8 +161,9 @@ TEST(NetFtDriver, DropsMalformedFaultedAndLateRecordsAndCountsTheLostOnes) {
   RawSample s;
   while (sensor.read(s, std::chrono::milliseconds(200))) seqs.push_back(s.seq);
   EXPECT_EQ(seqs, (std::vector<uint64_t>{1, 3, 5}));
-  EXPECT_EQ(sensor.rejected(), 3u);
-  EXPECT_EQ(sensor.lost(), 2u) << "2 (faulted, never valid) and 4";
+  EXPECT_EQ(sensor.rejected(), 2u) << "the short datagram and the late record";
+  EXPECT_EQ(sensor.faulted(), 1u);
+  EXPECT_EQ(sensor.lost(), 1u) << "record 4; record 2 came, faulted";
 }
 
 TEST(NetFtDriver, DeliversOnItsOwnThreadAndStopsTheStreamWhenDestroyed) {
@@ -173,9 +194,7 @@ TEST(NetFtDriver, DeliversOnItsOwnThreadAndStopsTheStreamWhenDestroyed) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }  // destroyed: the stream is stopped
-  const auto request = fake.wait_request(std::chrono::seconds(2));
-  ASSERT_TRUE(request.has_value()) << "no stop request";
-  EXPECT_EQ(*request, kStop);
+  EXPECT_TRUE(fake.wait_for(kStop, std::chrono::seconds(2))) << "no stop request when destroyed";
   std::lock_guard<std::mutex> lock(m);
   ASSERT_EQ(seqs.size(), 200u);
   for (uint64_t k = 0; k < seqs.size(); ++k) EXPECT_EQ(seqs[k], k);
@@ -218,13 +237,75 @@ TEST(NetFtDriver, ASilentOrUnknownSensorIsAnErrorNamingIt) {
     EXPECT_NE(what.find("127.0.0.1:" + std::to_string(silent.port())), std::string::npos) << what;
     EXPECT_NE(what.find("no RDT record"), std::string::npos) << what;
   }
-  c.address = "no-such-sensor.invalid";
+  // the start request was sent again while nothing came
+  int starts = 0;
+  while (silent.wait_request(std::chrono::milliseconds(50)) == kStart) ++starts;
+  EXPECT_GE(starts, 2);
+
+  // nothing listens at the port: the kernel's "connection refused" is named
+  uint16_t closed_port = 0;
+  {
+    FakeNetFt gone;
+    closed_port = gone.port();
+  }
+  c.port = closed_port;
   try {
     netft::Sensor sensor(c);
-    FAIL() << "resolved an .invalid name";
+    FAIL() << "constructed against a closed port";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot resolve no-such-sensor.invalid"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("refused"), std::string::npos) << e.what();
   }
+
+  // records came, all faulted: the status is named, not the network
+  FakeNetFt faulty;
+  c.port = faulty.port();
+  std::thread device([&] {
+    ASSERT_TRUE(faulty.wait_request(std::chrono::seconds(5)).has_value());
+    for (uint32_t k = 0; k < 5; ++k) faulty.send_record(k, counts_of(1), 0x40000000u);
+  });
+  try {
+    netft::Sensor sensor(c);
+    FAIL() << "constructed on faulted records";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("0x40000000"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fault_status_mask"), std::string::npos) << e.what();
+  }
+  device.join();
+}
+
+TEST(NetFtDriver, ASensorThatFallsSilentIsAskedAgainAndItsNewStreamCountsOn) {
+  FakeNetFt fake;
+  std::thread device([&] {
+    ASSERT_TRUE(fake.wait_request(std::chrono::seconds(5)).has_value());
+    for (uint32_t k = 1; k <= 20; ++k) fake.send_record(k, counts_of(1));
+    // silent (a reboot): the driver asks again; the new stream's sequence starts at 1
+    ASSERT_TRUE(fake.wait_for(kStart, std::chrono::seconds(2))) << "the start request was not sent again";
+    for (uint32_t k = 1; k <= 5; ++k) fake.send_record(k, counts_of(2));
+  });
+  netft::Sensor sensor(config_for(fake));
+  std::vector<uint64_t> seqs;
+  RawSample s;
+  while (seqs.size() < 25 && sensor.read(s, std::chrono::seconds(2))) seqs.push_back(s.seq);
+  device.join();
+  ASSERT_EQ(seqs.size(), 25u);
+  for (std::size_t k = 0; k < seqs.size(); ++k) EXPECT_EQ(seqs[k], k + 1) << "seq keeps increasing across streams";
+  EXPECT_GE(sensor.restarts(), 1u);
+  EXPECT_EQ(sensor.lost(), 0u);
+  EXPECT_DOUBLE_EQ(s.reading.force(0), 2.0) << "the new stream's readings";
+}
+
+TEST(NetFtDriver, ReadAfterDeliverToOrASecondDeliverToIsRefused) {
+  FakeNetFt fake;
+  std::thread device([&] {
+    ASSERT_TRUE(fake.wait_request(std::chrono::seconds(5)).has_value());
+    fake.send_record(1, counts_of(1));
+  });
+  netft::Sensor sensor(config_for(fake));
+  device.join();
+  ASSERT_TRUE(sensor.deliver_to([](const RawSample&) {}));
+  RawSample s;
+  EXPECT_THROW(sensor.read(s, std::chrono::milliseconds(10)), std::logic_error);
+  EXPECT_THROW(sensor.deliver_to([](const RawSample&) {}), std::logic_error);
 }
 
 // cell-sensor with the real driver: tares on the first readings, then publishes the load
@@ -237,18 +318,19 @@ TEST(NetFtDriver, CellSensorPublishesTheTaredWrenchFromANetFt) {
   std::ofstream(config) << "base: " << CELL_CONFIG_FILE << "\n"
                         << "sensor:\n  driver: netft\n  sensor_yaw_deg: 30.0\n  tare_samples: 50\n"
                         << "  netft:\n    address: 127.0.0.1\n    port: " << fake.port() << "\n"
-                        << "    counts_per_force: 1000000\n    counts_per_torque: 1000000\n";
+                        << "    counts_per_force: 1000000\n    counts_per_torque: 1000000\n"
+                        << "    first_record_timeout: 5.0\n";
   test::CellProcesses cell(CELL_SERVICES_DIR, config, dir);
   cell.start("cell-sensor");
   ASSERT_TRUE(fake.wait_request(std::chrono::seconds(10)).has_value()) << "cell-sensor sent no start request";
-  std::atomic<bool> loaded{false}, done{false};
+  std::atomic<bool> loaded{false}, faulted{false}, done{false};
   std::thread device([&] {
     // 1 kHz: a bias of (2, -1, 7) N while cell-sensor tares, then 5 N more along the sensor's x
     PeriodicTimer timer(1000000);
     for (uint32_t k = 0; !done; ++k) {
       timer.wait();
       const int32_t fx = loaded ? 7000000 : 2000000;
-      fake.send_record(k, {fx, -1000000, 7000000, 0, 0, 0});
+      fake.send_record(k, {fx, -1000000, 7000000, 0, 0, 0}, faulted ? 0x40000000u : 0);
     }
   });
   cell::dds::Participant participant(cell.domain(), "netft-test");
@@ -275,10 +357,15 @@ TEST(NetFtDriver, CellSensorPublishesTheTaredWrenchFromANetFt) {
     EXPECT_TRUE(settled) << "last wrench (" << w.force()[0] << ", " << w.force()[1] << ", " << w.force()[2] << ")";
     EXPECT_NEAR(w.force()[1], 2.5, 0.05);
     EXPECT_NEAR(w.force()[2], 0.0, 0.05);
+    // the sensor reports a fault in every record: no measurement, the stream is flagged stale
+    faulted = true;
+    EXPECT_TRUE(wait_for([](const msg::Wrench& s) { return (s.flags() & msg::WRENCH_STALE) != 0; },
+                         std::chrono::seconds(5)))
+        << "faulted records did not make the wrench stream stale";
   }
   done = true;
   device.join();
   const auto codes = cell.stop_all();
   EXPECT_EQ(codes.at("cell-sensor"), 0) << "cell-sensor's exit status";
-  EXPECT_EQ(fake.wait_request(std::chrono::seconds(2)), kStop) << "cell-sensor did not stop the stream";
+  EXPECT_TRUE(fake.wait_for(kStop, std::chrono::seconds(2))) << "cell-sensor did not stop the stream";
 }

@@ -1,6 +1,6 @@
 #include "cell/drivers/netft.hpp"
 
-#include <netdb.h>
+#include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <pthread.h>
@@ -13,6 +13,7 @@
 #include <cstring>
 #include <ctime>
 #include <stdexcept>
+#include <utility>
 
 #include "cell/core/periodic.hpp"
 
@@ -67,26 +68,37 @@ Config config_from_config(const ConfigNode& sensor_section) {
   c.rate_hz = sensor_section.number("rate_hz", 1.0, 20000.0);
   const ConfigNode s = sensor_section.section("netft");
   c.address = s.text("address");
-  if (c.address.empty()) s.fail("address", "expected the sensor's IPv4 address or host name, got an empty string");
+  in_addr parsed{};
+  if (inet_pton(AF_INET, c.address.c_str(), &parsed) != 1)
+    s.fail("address", "expected the sensor's IPv4 address, such as 192.168.1.1 (a name would need a lookup at "
+                      "start-up), got '" + c.address + "'");
   c.port = static_cast<uint16_t>(s.integer_or("port", kDefaultPort, 1, 65535));
   c.counts_per_force = s.number("counts_per_force", 1.0, 1e9);
   c.counts_per_torque = s.number("counts_per_torque", 1.0, 1e9);
   c.first_record_timeout = s.number_or("first_record_timeout", 1.0, 0.01, 60.0);
+  c.fault_status_mask = static_cast<uint32_t>(s.integer_or("fault_status_mask", 0xffffffffL, 0, 0xffffffffL));
   s.finish();
   return c;
 }
 
 SequenceTracker::Verdict SequenceTracker::track(uint32_t rdt_sequence) {
-  if (!started_) {
+  if (!started_ || restart_) {
+    const bool first = !started_;
+    // a new stream goes on from the last count, so seq stays increasing
+    sequence_ = first ? rdt_sequence : sequence_ + 1;
     started_ = true;
+    restart_ = false;
     last_ = rdt_sequence;
-    sequence_ = rdt_sequence;
-    return Verdict::first;
+    return first ? Verdict::first : Verdict::new_stream;
   }
-  // modulo 2^32: a step of 1 is the next record; a "step" past half the range is a record
-  // older than the newest, arriving late or twice
+  // modulo 2^32: a step of 1 is the next record; a small step back is a record arriving
+  // late or twice; a large one, a stream started again
   const uint32_t step = rdt_sequence - last_;
-  if (step == 0 || step > 0x80000000u) return Verdict::old;
+  if (step == 0 || (step > 0x80000000u && -step <= kReorderWindow)) return Verdict::old;
+  if (step > 0x80000000u) {
+    restart_ = true;
+    return track(rdt_sequence);
+  }
   last_ = rdt_sequence;
   sequence_ += step;
   if (step == 1) return Verdict::next;
@@ -95,41 +107,56 @@ SequenceTracker::Verdict SequenceTracker::track(uint32_t rdt_sequence) {
 }
 
 Sensor::Sensor(const Config& config) : config_(config), endpoint_(config.address + ":" + std::to_string(config.port)) {
-  addrinfo hints{};
-  hints.ai_family = AF_INET;
-  hints.ai_socktype = SOCK_DGRAM;
-  addrinfo* found = nullptr;
-  const int gai = getaddrinfo(config_.address.c_str(), std::to_string(config_.port).c_str(), &hints, &found);
-  if (gai != 0) throw std::runtime_error("netft: cannot resolve " + endpoint_ + ": " + gai_strerror(gai));
+  sockaddr_in device{};
+  device.sin_family = AF_INET;
+  device.sin_port = htons(config_.port);
+  if (inet_pton(AF_INET, config_.address.c_str(), &device.sin_addr) != 1)
+    throw std::runtime_error("netft: '" + config_.address + "' is not an IPv4 address");
   fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) {
-    freeaddrinfo(found);
-    throw std::runtime_error(std::string("netft: socket: ") + std::strerror(errno));
-  }
-  // connected: datagrams from anywhere else are not ours, and the kernel drops them
-  const int connected = connect(fd_, found->ai_addr, found->ai_addrlen);
-  freeaddrinfo(found);
-  const int on = 1;
-  // the kernel's receive time stamps the reading: the moment it reached this host, not the
-  // moment this thread was scheduled
-  if (connected != 0 || setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0) {
-    const std::string why = std::strerror(errno);
-    ::close(fd_);
-    throw std::runtime_error("netft: cannot connect to " + endpoint_ + ": " + why);
-  }
-  send(Command::start_realtime_streaming);
-  const auto first_timeout = static_cast<int64_t>(config_.first_record_timeout * 1e9);
-  const int64_t deadline = monotonic_ns() + first_timeout;
-  while (!have_pending_) {
-    const int64_t left = deadline - monotonic_ns();
-    if (left <= 0) {
-      ::close(fd_);
-      throw std::runtime_error("netft: no RDT record from " + endpoint_ + " within " +
-                               std::to_string(config_.first_record_timeout) +
-                               " s of the start request (is the sensor powered and reachable at that address, "
-                               "on that port, and is no other client streaming from it?)");
+  if (fd_ < 0) throw std::runtime_error("netft: cannot open a UDP socket for " + endpoint_ + ": " + std::strerror(errno));
+  try {
+    // connected: datagrams from anywhere else are not ours, and the kernel drops them
+    if (connect(fd_, reinterpret_cast<const sockaddr*>(&device), sizeof device) != 0)
+      throw std::runtime_error("netft: cannot connect a UDP socket to " + endpoint_ + ": " + std::strerror(errno));
+    const int on = 1;
+    // the kernel's receive time stamps the reading: the moment it reached this host, not the
+    // moment this thread was scheduled
+    if (setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0)
+      throw std::runtime_error(std::string("netft: cannot enable receive time stamps: ") + std::strerror(errno));
+    // room for a stall of the receiving thread at the sensor's top rate (7 kHz: ~0.1 s); the
+    // kernel caps it at net.core.rmem_max, which is enough at 1 kHz
+    const int buffer = 1 << 20;
+    (void)setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &buffer, sizeof buffer);
+
+    const int64_t deadline = monotonic_ns() + static_cast<int64_t>(config_.first_record_timeout * 1e9);
+    // the start request is sent again every 100 ms: one datagram may be lost, or the sensor
+    // still booting
+    while (!have_pending_) {
+      const int64_t now = monotonic_ns();
+      if (now >= deadline) {
+        std::string why = "(is the sensor powered and reachable at that address, on that port, and is no other "
+                          "client streaming from it?)";
+        if (faulted_ > 0)
+          why = "(" + std::to_string(faulted_.load()) + " records came, each with a fault in its status word, last " +
+                hex(last_status_) + "; sensor.netft.fault_status_mask is " + hex(config_.fault_status_mask) + ")";
+        else if (last_errno_ != 0)
+          why = "(" + std::string(std::strerror(last_errno_)) + ")";
+        char seconds[32];
+        std::snprintf(seconds, sizeof seconds, "%.2f s", config_.first_record_timeout);
+        throw std::runtime_error("netft: no RDT record from " + endpoint_ + " within " + seconds +
+                                 " of the start request " + why);
+      }
+      if (now - last_start_ns_ >= kRestartPeriodNs) {
+        if (!send(Command::start_realtime_streaming))
+          throw std::runtime_error("netft: cannot send the start request to " + endpoint_ + ": " +
+                                   std::strerror(errno));
+        last_start_ns_ = now;
+      }
+      have_pending_ = receive(pending_, std::min(deadline - now, kRestartPeriodNs));
     }
-    have_pending_ = receive(pending_, left);
+  } catch (...) {
+    ::close(fd_);
+    throw;
   }
 }
 
@@ -141,19 +168,23 @@ Sensor::~Sensor() {
 }
 
 std::string Sensor::description() const {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "netft (ATI RDT over UDP from %s, %.0f counts/N, %.0f counts/(N*m))",
-                endpoint_.c_str(), config_.counts_per_force, config_.counts_per_torque);
-  return buf;
+  char counts[96];
+  std::snprintf(counts, sizeof counts, "%.0f counts/N, %.0f counts/(N*m)", config_.counts_per_force,
+                config_.counts_per_torque);
+  return "netft (ATI RDT over UDP from " + endpoint_ + ", " + counts + ")";
 }
 
-void Sensor::send(Command command) {
+bool Sensor::send(Command command) {
   const auto request = encode_request(command, 0);  // 0 samples: stream until told to stop
-  if (::send(fd_, request.data(), request.size(), 0) != static_cast<ssize_t>(request.size()) && error_log_.allow())
-    log_error("netft: sending the request to " + endpoint_ + " failed: " + std::strerror(errno));
+  if (::send(fd_, request.data(), request.size(), 0) == static_cast<ssize_t>(request.size())) return true;
+  if (error_log_.allow())
+    log_error("netft: sending the request to " + endpoint_ + " failed: " + std::strerror(errno) +
+              suppressed_note(error_log_));
+  return false;
 }
 
 bool Sensor::read(RawSample& out, std::chrono::nanoseconds timeout) {
+  if (receiver_.joinable()) throw std::logic_error("netft: read() after deliver_to(): readings go to the callback");
   if (have_pending_) {
     out = pending_;
     have_pending_ = false;
@@ -162,9 +193,10 @@ bool Sensor::read(RawSample& out, std::chrono::nanoseconds timeout) {
   }
   const int64_t deadline = monotonic_ns() + timeout.count();
   for (;;) {
-    const int64_t left = deadline - monotonic_ns();
-    if (left <= 0) return false;
-    if (receive(out, left)) {
+    const int64_t now = monotonic_ns();
+    if (now >= deadline) return false;
+    restart_if_silent(now);
+    if (receive(out, std::min(deadline - now, kRestartPeriodNs))) {
       ++delivered_;
       return true;
     }
@@ -172,30 +204,49 @@ bool Sensor::read(RawSample& out, std::chrono::nanoseconds timeout) {
 }
 
 bool Sensor::deliver_to(std::function<void(const RawSample&)> on_reading) {
+  if (receiver_.joinable()) throw std::logic_error("netft: deliver_to() called twice");
   on_reading_ = std::move(on_reading);
   receiver_ = std::thread([this] {
     pthread_setname_np(pthread_self(), "netft-rx");
     RawSample sample;
-    if (have_pending_) {
-      have_pending_ = false;
-      ++delivered_;
-      on_reading_(pending_);
-    }
+    bool have = std::exchange(have_pending_, false);
+    if (have) sample = pending_;
     while (!stopping_) {
-      // 50 ms at most: the destructor's stop is seen within that
-      if (receive(sample, 50000000)) {
+      if (have) {
         ++delivered_;
-        on_reading_(sample);
+        try {
+          on_reading_(sample);
+        } catch (const std::exception& e) {
+          if (callback_log_.allow()) log_error(std::string("netft: the reading's consumer threw: ") + e.what());
+        }
       }
+      restart_if_silent(monotonic_ns());
+      // 50 ms at most: the destructor's stop is seen within that
+      have = receive(sample, 50000000);
     }
   });
   return true;
+}
+
+void Sensor::restart_if_silent(int64_t now_ns) {
+  if (now_ns - last_good_ns_ < kRestartPeriodNs || now_ns - last_start_ns_ < kRestartPeriodNs) return;
+  if (restart_log_.allow())
+    log_warn("netft: no good record from " + endpoint_ + " for " + std::to_string((now_ns - last_good_ns_) / 1000000) +
+             " ms: start request sent again" + suppressed_note(restart_log_));
+  if (send(Command::start_realtime_streaming)) {
+    ++restarts_;
+    sequence_.restart();
+  }
+  last_start_ns_ = now_ns;
 }
 
 bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
   pollfd pfd{fd_, POLLIN, 0};
   const int ms = static_cast<int>(std::max<int64_t>(1, (timeout_ns + 999999) / 1000000));
   const int ready = poll(&pfd, 1, ms);
+  if (ready < 0 && errno != EINTR && error_log_.allow())
+    log_error("netft: poll on the socket of " + endpoint_ + " failed: " + std::strerror(errno) +
+              suppressed_note(error_log_));
   if (ready <= 0) return false;
   uint8_t buffer[64];  // larger than a record: a longer datagram is seen as too long
   alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
@@ -207,9 +258,13 @@ bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
   msg.msg_controllen = sizeof control;
   const ssize_t n = recvmsg(fd_, &msg, MSG_DONTWAIT | MSG_TRUNC);
   if (n < 0) {
-    // ECONNREFUSED: nothing listens at the address (an ICMP port unreachable came back)
-    if (errno != EAGAIN && errno != EWOULDBLOCK && error_log_.allow())
-      log_error("netft: receiving from " + endpoint_ + " failed: " + std::strerror(errno));
+    // ECONNREFUSED: nothing listens at that port (an ICMP port unreachable came back)
+    if (errno != EAGAIN && errno != EWOULDBLOCK) {
+      last_errno_ = errno;
+      if (error_log_.allow())
+        log_error("netft: receiving from " + endpoint_ + " failed: " + std::strerror(errno) +
+                  suppressed_note(error_log_));
+    }
     return false;
   }
   int64_t stamp = 0;
@@ -227,14 +282,7 @@ bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
                std::to_string(kRecordSize) + " bytes" + suppressed_note(size_log_));
     return false;
   }
-  if (record.status != 0) {
-    ++rejected_;
-    if (status_log_.allow())
-      log_error("netft: the sensor reports status " + hex(record.status) + " (record " +
-                std::to_string(record.rdt_sequence) + "): reading dropped; see the sensor's web page or manual for "
-                "the bits" + suppressed_note(status_log_));
-    return false;
-  }
+  // the sequence first: a faulted record is not a lost one
   const SequenceTracker::Verdict verdict = sequence_.track(record.rdt_sequence);
   if (verdict == SequenceTracker::Verdict::old) {
     ++rejected_;
@@ -243,30 +291,47 @@ bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
   if (verdict == SequenceTracker::Verdict::after_gap) {
     lost_.store(sequence_.lost());
     if (gap_log_.allow())
-      log_warn("netft: " + std::to_string(sequence_.lost()) + " records lost so far (the network dropped them)");
+      log_warn("netft: " + std::to_string(sequence_.lost()) + " records lost so far (the network dropped them)" +
+               suppressed_note(gap_log_));
   }
+  if (verdict == SequenceTracker::Verdict::new_stream) {  // the rate is checked again on it
+    rate_checked_ = false;
+    rate_first_stamp_ns_ = 0;
+  }
+  if (record.status & config_.fault_status_mask) {
+    ++faulted_;
+    last_status_ = record.status;
+    if (status_log_.allow())
+      log_error("netft: the sensor reports status " + hex(record.status) + " (record " +
+                std::to_string(record.rdt_sequence) + "): reading dropped; see the sensor's manual for the bits, and "
+                "sensor.netft.fault_status_mask for which of them drop a reading" + suppressed_note(status_log_));
+    return false;
+  }
+  last_good_ns_ = monotonic_ns();
   out.seq = sequence_.sequence();
   out.stamp_ns = stamp != 0 ? stamp : realtime_ns();
   for (int i = 0; i < 3; ++i) {
     out.reading.force(i) = record.counts[i] / config_.counts_per_force;
     out.reading.torque(i) = record.counts[3 + i] / config_.counts_per_torque;
   }
-  check_rate(monotonic_ns());
+  check_rate(out.seq, out.stamp_ns);
   return true;
 }
 
-// Once, two seconds in: the filter is tuned for rate_hz, so a sensor set to another rate
-// is worth a warning.
-void Sensor::check_rate(int64_t now_ns) {
+// Once a stream is two seconds old: the filter is tuned for rate_hz, so a sensor set to
+// another rate is worth a warning. Sequence numbers over receive stamps: lost records and a
+// late consumer do not bias it.
+void Sensor::check_rate(uint64_t sequence, int64_t stamp_ns) {
   if (rate_checked_) return;
-  if (rate_window_count_++ == 0) {
-    rate_window_start_ns_ = now_ns;
+  if (rate_first_stamp_ns_ == 0) {
+    rate_first_stamp_ns_ = stamp_ns;
+    rate_first_sequence_ = sequence;
     return;
   }
-  const double seconds = double(now_ns - rate_window_start_ns_) * 1e-9;
+  const double seconds = double(stamp_ns - rate_first_stamp_ns_) * 1e-9;
   if (seconds < 2.0) return;
   rate_checked_ = true;
-  const double measured = double(rate_window_count_ - 1) / seconds;
+  const double measured = double(sequence - rate_first_sequence_) / seconds;
   if (std::abs(measured - config_.rate_hz) > 0.05 * config_.rate_hz) {
     char buf[256];
     std::snprintf(buf, sizeof buf,

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cell/drivers/netft.hpp"
+#include "cell/sensing/wrench_pipeline.hpp"
 
 using namespace cell;
 using namespace cell::drivers::netft;
@@ -87,6 +88,21 @@ TEST(NetFtConfig, BadValuesAreRefusedNamingTheKeyAndTheRange) {
   }
   EXPECT_THROW(config_from_config(sensor_section("    counts_per_force: 1\n    counts_per_torque: 1\n")),
                ConfigError);  // no address
+  try {
+    config_from_config(sensor_section("    address: ft-sensor.local\n    counts_per_force: 1\n    counts_per_torque: 1\n"));
+    FAIL() << "a host name was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sensor.netft.address"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("IPv4"), std::string::npos) << e.what();
+  }
+}
+
+TEST(NetFtConfig, TheFaultMaskIsAllBitsUnlessSetAndTakesHex) {
+  const std::string base = "    address: 10.0.0.2\n    counts_per_force: 1\n    counts_per_torque: 1\n";
+  EXPECT_EQ(config_from_config(sensor_section(base)).fault_status_mask, 0xffffffffu);
+  EXPECT_EQ(config_from_config(sensor_section(base + "    fault_status_mask: 0xfffeffff\n")).fault_status_mask,
+            0xfffeffffu);
+  EXPECT_THROW(config_from_config(sensor_section(base + "    fault_status_mask: -1\n")), ConfigError);
 }
 
 TEST(NetFtSequence, CountsGapsDropsDuplicatesAndLateRecordsAndCrossesTheWrap) {
@@ -103,12 +119,38 @@ TEST(NetFtSequence, CountsGapsDropsDuplicatesAndLateRecordsAndCrossesTheWrap) {
   EXPECT_EQ(t.lost(), 2u);
 }
 
+TEST(NetFtSequence, ANewStreamCountsOnFromTheLastRecord) {
+  SequenceTracker t;
+  using V = SequenceTracker::Verdict;
+  t.track(5000);
+  EXPECT_EQ(t.track(5001), V::next);
+  // the sensor rebooted (or another client restarted it): its sequence starts again
+  EXPECT_EQ(t.track(1), V::new_stream);
+  EXPECT_EQ(t.sequence(), 5002u);
+  EXPECT_EQ(t.track(2), V::next);
+  EXPECT_EQ(t.sequence(), 5003u);
+  // within the reorder window back: late, not new
+  EXPECT_EQ(t.track(3), V::next);
+  EXPECT_EQ(t.track(1), V::old);
+  // after a start request sent again, the next record starts a new stream whatever its number
+  t.restart();
+  EXPECT_EQ(t.track(2), V::new_stream);
+  EXPECT_EQ(t.sequence(), 5005u);
+  EXPECT_EQ(t.lost(), 0u);
+}
+
 TEST(NetFtConfig, TheExampleConfigurationIsValid) {
+  // the whole sensor section, as cell-sensor reads it: an unknown key would fail finish()
   const ConfigNode root = ConfigNode::load_file(std::string(CELL_CONFIG_DIR) + "/cell-netft.yaml");
   const ConfigNode sensor = root.section("sensor");
+  const sensing::PipelineConfig pipeline = sensing::pipeline_config_from_config(sensor);
+  EXPECT_EQ(pipeline.force_range, 130.0) << "the transducer's range, not the simulator's";
+  sensor.number("stale_timeout", 1e-3, 1.0);
   EXPECT_EQ(sensor.text("driver", {"sim", "netft"}), "netft");
   const Config c = config_from_config(sensor);
+  EXPECT_NO_THROW(sensor.finish());
   EXPECT_EQ(c.address, "192.168.1.1");
   EXPECT_EQ(c.port, kDefaultPort);
   EXPECT_EQ(c.rate_hz, 1000.0);
+  EXPECT_EQ(c.fault_status_mask, 0xffffffffu);
 }

@@ -10,8 +10,13 @@
 //
 // Force = counts / counts_per_force, torque = counts / counts_per_torque: both are the
 // sensor's calibration values (its web page, or netftapi2.xml: cfgcpf, cfgcpt), with the
-// sensor set to report N and N*m. A record with a non-zero status word is a sensor fault:
-// it is dropped and reported, so cell-sensor flags the stream stale and the task stops.
+// sensor set to report N and N*m. A record whose status word has a bit of
+// `fault_status_mask` set (by default any bit) is dropped and reported: a sensor that keeps
+// faulting stops the stream, which cell-sensor flags stale, and the task stops. (A sensor
+// with threshold monitoring set up on its web page latches a status bit when a threshold
+// trips; take that bit out of the mask to stream on through it.) The start request is sent
+// again while no record comes, so a sensor that reboots, or a stream another client took
+// over, comes back.
 
 #include <array>
 #include <atomic>
@@ -48,34 +53,42 @@ struct Record {
 bool decode_record(const uint8_t* data, std::size_t size, Record& out);
 
 struct Config {
-  std::string address;          ///< the sensor's IPv4 address or host name
+  std::string address;          ///< the sensor's IPv4 address (no name lookup at start-up)
   uint16_t port = kDefaultPort;
   double counts_per_force = 1e6;   ///< [counts/N]
   double counts_per_torque = 1e6;  ///< [counts/(N*m)]
   double rate_hz = 1000;           ///< the RDT rate set on the sensor: checked against what arrives
   double first_record_timeout = 1.0;  ///< [s] the stream must start within this
+  uint32_t fault_status_mask = 0xffffffffu;  ///< status bits that make a record a fault
 };
 
 /// The `netft:` subsection of the sensor section (and its rate_hz). @throw ConfigError
 Config config_from_config(const ConfigNode& sensor_section);
 
-/// 64-bit record counter from the 32-bit RDT sequence; tells lost and stale records.
+/// 64-bit record counter from the 32-bit RDT sequence; tells lost and stale records and a
+/// new stream (its sequence starts again).
 class SequenceTracker {
  public:
-  enum class Verdict { first, next, after_gap, old };
+  /// How far back a record may be and still count as late rather than a new stream.
+  static constexpr uint32_t kReorderWindow = 1000;
+  enum class Verdict { first, next, after_gap, old, new_stream };
   /// `old`: a duplicate or a record older than the newest (UDP may reorder): drop it.
+  /// `new_stream`: far behind the newest, or the first after restart(): counted on from it.
   Verdict track(uint32_t rdt_sequence);
+  /// The next record starts a new stream (the start request was sent again).
+  void restart() { restart_ = true; }
   uint64_t sequence() const { return sequence_; }
   uint64_t lost() const { return lost_; }
 
  private:
-  bool started_ = false;
+  bool started_ = false, restart_ = false;
   uint32_t last_ = 0;
   uint64_t sequence_ = 0, lost_ = 0;
 };
 
 /// The driver. Constructed = the stream started and its first record received (throws
 /// std::runtime_error naming the address otherwise); destroyed = the stream stopped.
+/// Either read() from one thread, or deliver_to() once (then read() throws std::logic_error).
 class Sensor final : public ForceSensorDriver {
  public:
   explicit Sensor(const Config& config);
@@ -88,14 +101,19 @@ class Sensor final : public ForceSensorDriver {
   bool deliver_to(std::function<void(const RawSample&)> on_reading) override;
 
   uint64_t delivered() const { return delivered_.load(); }
-  uint64_t lost() const { return lost_.load(); }        ///< records missing from the sequence
-  uint64_t rejected() const { return rejected_.load(); }  ///< malformed, faulted or out of order
+  uint64_t lost() const { return lost_.load(); }          ///< records missing from the sequence
+  uint64_t rejected() const { return rejected_.load(); }  ///< malformed or out of order
+  uint64_t faulted() const { return faulted_.load(); }    ///< with a fault in the status word
+  uint64_t restarts() const { return restarts_.load(); }  ///< start requests sent again
 
  private:
   // Waits for one datagram, at most `timeout_ns`; true with a good reading in `out`.
   bool receive(RawSample& out, int64_t timeout_ns);
-  void check_rate(int64_t now_ns);
-  void send(Command command);
+  // No good record for a while: the start request again, at most every kRestartPeriodNs.
+  void restart_if_silent(int64_t now_ns);
+  void check_rate(uint64_t sequence, int64_t stamp_ns);
+  bool send(Command command);
+  static constexpr int64_t kRestartPeriodNs = 100000000;
 
   Config config_;
   std::string endpoint_;  ///< "address:port" for messages
@@ -103,12 +121,16 @@ class Sensor final : public ForceSensorDriver {
   SequenceTracker sequence_;
   bool have_pending_ = false;
   RawSample pending_;  ///< the first record, received by the constructor
-  std::atomic<uint64_t> delivered_{0}, lost_{0}, rejected_{0};
-  int64_t rate_window_start_ns_ = 0;
-  uint64_t rate_window_count_ = 0;
+  std::atomic<uint64_t> delivered_{0}, lost_{0}, rejected_{0}, faulted_{0}, restarts_{0};
+  int64_t last_good_ns_ = 0, last_start_ns_ = 0;  // monotonic
+  int last_errno_ = 0;                             // of the last failed receive, for messages
+  uint32_t last_status_ = 0;                       // of the last faulted record, for messages
+  int64_t rate_first_stamp_ns_ = 0;
+  uint64_t rate_first_sequence_ = 0;
   bool rate_checked_ = false;
   LogThrottle size_log_{std::chrono::seconds(1)}, status_log_{std::chrono::seconds(1)},
-      gap_log_{std::chrono::seconds(5)}, error_log_{std::chrono::seconds(1)};
+      gap_log_{std::chrono::seconds(5)}, error_log_{std::chrono::seconds(1)}, restart_log_{std::chrono::seconds(5)},
+      callback_log_{std::chrono::seconds(1)};
   std::function<void(const RawSample&)> on_reading_;
   std::atomic<bool> stopping_{false};
   std::thread receiver_;
