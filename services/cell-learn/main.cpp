@@ -132,7 +132,9 @@ class LearnService {
   }
 
   void record(int64_t now) {
-    if (!recorder_ || !have_state_) return;
+    // a sample flagged stale or untared is no measurement (cell-force ignores it too); a
+    // stale one is stamped when the sensor gave up waiting, later than the next real one
+    if (!recorder_ || !have_state_ || (wrench_.flags() & (msg::WRENCH_STALE | msg::WRENCH_UNTARED))) return;
     if (t0_ns_ == 0) t0_ns_ = wrench_.header().stamp_ns();
     learning::RecordedSample s;
     s.t = double(wrench_.header().stamp_ns() - t0_ns_) * 1e-9;

@@ -108,6 +108,70 @@ TEST_F(LearningProcesses, LearnsFromARecordedRunAndALateJoinerReceivesTheTraject
   EXPECT_NEAR(t.points().front().pose()[2], run.front().pose(2), 1e-6);
 }
 
+// cell-learn alone, the test playing the cell: a running task, robot states, and wrenches
+// among which some are flagged stale (cell-sensor's notice when readings stop, stamped when
+// it gave up, later than the next real reading) or untared. The recording keeps only the
+// measurements, in time order.
+TEST(LearningRecorder, RecordsOnlyMeasurementsNotStaleOrUntaredSamples) {
+  const std::string dir = std::string(CELL_TEST_LOG_DIR) + "/LearningRecorder.RecordsOnlyMeasurements";
+  fs::remove_all(dir);
+  const std::string state_dir = dir + "/state";
+  fs::create_directories(state_dir);
+  setenv("STATE_DIRECTORY", state_dir.c_str(), 1);
+  test::CellProcesses procs(CELL_SERVICES_DIR, CELL_CONFIG_FILE, dir);
+  procs.start("cell-learn");
+  unsetenv("STATE_DIRECTORY");
+  cell::dds::Participant p(procs.domain(), "learn-test");
+  cell::dds::Writer<msg::TaskStatusPubSubType> status(p, topics::kTaskStatus, qos::kStatusWriter);
+  cell::dds::Writer<msg::RobotStatePubSubType> state(p, topics::kRobotState, qos::kStreamWriter);
+  cell::dds::Writer<msg::WrenchPubSubType> wrench(p, topics::kWrench, qos::kStreamWriter);
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while ((status.matched() == 0 || state.matched() == 0 || wrench.matched() == 0) &&
+         std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(10ms);
+  ASSERT_GT(wrench.matched(), 0) << "cell-learn not on the domain";
+
+  msg::RobotState rs;
+  rs.pose()[0] = 0.55;
+  state.write(rs);
+  msg::TaskStatus ts;
+  ts.task_id(7);
+  ts.strategy("test");
+  ts.state(msg::TASK_RUNNING);
+  status.write(ts);
+  std::this_thread::sleep_for(200ms);
+  const int64_t t0 = realtime_ns();
+  msg::Wrench w;
+  for (int k = 0; k < 100; ++k) {
+    state.write(rs);
+    w.header().seq(k);
+    w.header().stamp_ns(t0 + k * 1000000LL);
+    w.flags(0);
+    w.force()[0] = 1.0;
+    wrench.write(w);
+    if (k % 20 == 10) {  // a stale notice, stamped 5 ms ahead of the next real reading
+      w.header().stamp_ns(t0 + (k + 5) * 1000000LL);
+      w.flags(msg::WRENCH_STALE);
+      w.force()[0] = 99.0;
+      wrench.write(w);
+    } else if (k % 20 == 15) {
+      w.flags(msg::WRENCH_UNTARED);
+      w.force()[0] = 77.0;
+      wrench.write(w);
+    }
+    std::this_thread::sleep_for(1ms);
+  }
+  ts.state(msg::TASK_SUCCEEDED);
+  status.write(ts);
+  std::this_thread::sleep_for(500ms);
+  const auto run = learning::load_run(state_dir + "/runs/task-7.csv");
+  EXPECT_GE(run.size(), 90u) << "the measurements are recorded (best effort: a few may drop)";
+  for (std::size_t i = 0; i < run.size(); ++i) {
+    EXPECT_EQ(run[i].force(0), 1.0) << "row " << i << " is a flagged sample";
+    if (i > 0) EXPECT_GT(run[i].t, run[i - 1].t) << "row " << i;
+  }
+}
+
 TEST_F(LearningProcesses, RefusesToLearnFromAFailedRun) {
   const uint32_t move = client_->start_task("move", {{"x", kPinsX + 0.004}, {"y", 0.0}, {"z", kStartZ}, {"theta", 0.0}});
   ASSERT_EQ(client_->wait_task(move, 30s).state(), msg::TASK_SUCCEEDED);

@@ -47,7 +47,9 @@ RunRecorder::~RunRecorder() {
 
 bool RunRecorder::append(const RecordedSample& s, int64_t now_ns) {
   char line[320];
-  const int n = std::snprintf(line, sizeof line, "%.4f,%.7f,%.7f,%.7f,%.7f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f\n", s.t,
+  // t to the microsecond: two samples can come well under 0.1 ms apart (a tick late by most
+  // of a period, then the next on time), and the learning needs their times apart
+  const int n = std::snprintf(line, sizeof line, "%.6f,%.7f,%.7f,%.7f,%.7f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f\n", s.t,
                               s.pose[0], s.pose[1], s.pose[2], s.pose[3], s.force[0], s.force[1], s.force[2],
                               s.torque[0], s.torque[1], s.torque[2]);
   if (n <= 0 || n >= int(sizeof line) || !write_all(fd_, line, size_t(n))) return false;

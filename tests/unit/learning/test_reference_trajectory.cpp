@@ -3,6 +3,7 @@
 // arc from a run with contact outliers, velocity, clamping, save/load and bad files.
 
 #include "cell/learning/reference_trajectory.hpp"
+#include "cell/learning/run_recording.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -287,3 +288,30 @@ TEST(ReferenceTrajectory, FromControlPointsRejectsBadPoints) {
 
 }  // namespace
 }  // namespace cell::learning
+
+// A servo tick late by most of a period and the next one on time give samples well under
+// 0.1 ms apart: the recording keeps them apart, so a run with such a pair can be learnt from.
+TEST(RunRecording, KeepsSamplesMicrosecondsApartInTimeOrder) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("run-recording-" + std::to_string(getpid()) + ".csv")).string();
+  {
+    cell::learning::RunRecorder rec(path, "test run");
+    const double times[] = {0.0, 0.001, 0.00195, 0.002, 0.003};  // 0.00195 and 0.002: 50 us apart
+    for (double t : times) {
+      cell::learning::RecordedSample s;
+      s.t = t;
+      s.pose[0] = 0.5 + t;
+      ASSERT_TRUE(rec.append(s, 0));
+    }
+    ASSERT_TRUE(rec.close("succeeded", 0));
+  }
+  const auto run = cell::learning::load_run(path);
+  std::filesystem::remove(path);
+  ASSERT_EQ(run.size(), 5u);
+  EXPECT_NEAR(run[2].t, 0.00195, 1e-9);
+  EXPECT_NEAR(run[3].t, 0.002, 1e-9);
+  cell::learning::LearningParams p;
+  p.force_max = 1.0;
+  p.torque_max = 1.0;
+  EXPECT_NO_THROW(cell::learning::select_samples(run, p));
+}
