@@ -165,8 +165,7 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
   void arm_timer() {
     const int64_t t = next_due_ns();
     itimerspec spec{};
-    spec.it_value.tv_sec = static_cast<time_t>(t / 1000000000);
-    spec.it_value.tv_nsec = static_cast<long>(t % 1000000000);
+    spec.it_value = from_ns(t);
     if (spec.it_value.tv_sec == 0 && spec.it_value.tv_nsec == 0) spec.it_value.tv_nsec = 1;  // 0 disarms
     // cannot fail with a valid descriptor and time; if it did, the 50 ms poll still cycles
     if (timerfd_settime(timer_, TFD_TIMER_ABSTIME, &spec, nullptr) != 0 && timer_log_.allow())

@@ -95,8 +95,7 @@ class Acquisition {
     out_.flags(flags);
     out_.published_ns(realtime_ns());
     if (!writer_.write(out_) && write_failure_log_.allow())
-      log_warn("writing cell/sensor/wrench failed (" + std::to_string(write_failure_log_.suppressed()) +
-               " more failures not logged)");
+      log_warn("writing cell/sensor/wrench failed" + write_failure_log_.note());
   }
 
   std::mutex mutex_;

@@ -168,7 +168,9 @@ TEST(LearningRecorder, RecordsOnlyMeasurementsNotStaleOrUntaredSamples) {
   EXPECT_GE(run.size(), 90u) << "the measurements are recorded (best effort: a few may drop)";
   for (std::size_t i = 0; i < run.size(); ++i) {
     EXPECT_EQ(run[i].force(0), 1.0) << "row " << i << " is a flagged sample";
-    if (i > 0) EXPECT_GT(run[i].t, run[i - 1].t) << "row " << i;
+    if (i > 0) {
+      EXPECT_GT(run[i].t, run[i - 1].t) << "row " << i;
+    }
   }
 }
 

@@ -57,6 +57,10 @@ void log_line(LogLevel level, const std::string& message) {
   std::fflush(stderr);
 }
 
+std::string LogThrottle::note() const {
+  return reported_suppressed_ ? " (" + std::to_string(reported_suppressed_) + " more not logged)" : "";
+}
+
 bool LogThrottle::allow() {
   auto now = std::chrono::steady_clock::now();
   if (last_.time_since_epoch().count() != 0 && now - last_ < period_) {

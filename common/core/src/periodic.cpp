@@ -11,16 +11,6 @@
 #include "cell/core/log.hpp"
 
 namespace cell {
-namespace {
-constexpr int64_t kNsPerS = 1000000000LL;
-int64_t to_ns(const timespec& t) { return int64_t(t.tv_sec) * kNsPerS + t.tv_nsec; }
-timespec from_ns(int64_t ns) {
-  timespec t;
-  t.tv_sec = static_cast<time_t>(ns / kNsPerS);
-  t.tv_nsec = static_cast<long>(ns % kNsPerS);
-  return t;
-}
-}  // namespace
 
 int64_t realtime_ns() {
   timespec t;

@@ -33,11 +33,6 @@ void store_be32(uint8_t* p, uint32_t v) {
   for (int i = 0; i < 4; ++i) p[i] = uint8_t(v >> (24 - 8 * i));
 }
 
-// ", N more not logged" when a throttle dropped messages since the last one
-std::string suppressed_note(const LogThrottle& t) {
-  return t.suppressed() ? " (" + std::to_string(t.suppressed()) + " more not logged)" : "";
-}
-
 std::string hex(uint32_t v) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "0x%08x", v);
@@ -179,7 +174,7 @@ bool Sensor::send(Command command) {
   if (::send(fd_, request.data(), request.size(), 0) == static_cast<ssize_t>(request.size())) return true;
   if (error_log_.allow())
     log_error("netft: sending the request to " + endpoint_ + " failed: " + std::strerror(errno) +
-              suppressed_note(error_log_));
+              error_log_.note());
   return false;
 }
 
@@ -232,7 +227,7 @@ void Sensor::restart_if_silent(int64_t now_ns) {
   if (now_ns - last_good_ns_ < kRestartPeriodNs || now_ns - last_start_ns_ < kRestartPeriodNs) return;
   if (restart_log_.allow())
     log_warn("netft: no good record from " + endpoint_ + " for " + std::to_string((now_ns - last_good_ns_) / 1000000) +
-             " ms: start request sent again" + suppressed_note(restart_log_));
+             " ms: start request sent again" + restart_log_.note());
   if (send(Command::start_realtime_streaming)) {
     ++restarts_;
     sequence_.restart();
@@ -246,7 +241,7 @@ bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
   const int ready = poll(&pfd, 1, ms);
   if (ready < 0 && errno != EINTR && error_log_.allow())
     log_error("netft: poll on the socket of " + endpoint_ + " failed: " + std::strerror(errno) +
-              suppressed_note(error_log_));
+              error_log_.note());
   if (ready <= 0) return false;
   uint8_t buffer[64];  // larger than a record: a longer datagram is seen as too long
   alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
@@ -263,7 +258,7 @@ bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
       last_errno_ = errno;
       if (error_log_.allow())
         log_error("netft: receiving from " + endpoint_ + " failed: " + std::strerror(errno) +
-                  suppressed_note(error_log_));
+                  error_log_.note());
     }
     return false;
   }
@@ -272,14 +267,14 @@ bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
     if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
       timespec ts;
       std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-      stamp = int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+      stamp = to_ns(ts);
     }
   Record record;
   if (!decode_record(buffer, static_cast<std::size_t>(n), record)) {
     ++rejected_;
     if (size_log_.allow())
       log_warn("netft: a datagram of " + std::to_string(n) + " bytes from " + endpoint_ + " dropped: RDT records are " +
-               std::to_string(kRecordSize) + " bytes" + suppressed_note(size_log_));
+               std::to_string(kRecordSize) + " bytes" + size_log_.note());
     return false;
   }
   // the sequence first: a faulted record is not a lost one
@@ -292,7 +287,7 @@ bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
     lost_.store(sequence_.lost());
     if (gap_log_.allow())
       log_warn("netft: " + std::to_string(sequence_.lost()) + " records lost so far (the network dropped them)" +
-               suppressed_note(gap_log_));
+               gap_log_.note());
   }
   if (verdict == SequenceTracker::Verdict::new_stream) {  // the rate is checked again on it
     rate_checked_ = false;
@@ -304,7 +299,7 @@ bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
     if (status_log_.allow())
       log_error("netft: the sensor reports status " + hex(record.status) + " (record " +
                 std::to_string(record.rdt_sequence) + "): reading dropped; see the sensor's manual for the bits, and "
-                "sensor.netft.fault_status_mask for which of them drop a reading" + suppressed_note(status_log_));
+                "sensor.netft.fault_status_mask for which of them drop a reading" + status_log_.note());
     return false;
   }
   last_good_ns_ = monotonic_ns();

@@ -27,6 +27,8 @@ class LogThrottle {
   /// True if a message may be logged now; `suppressed()` tells how many were dropped.
   bool allow();
   unsigned long suppressed() const { return reported_suppressed_; }
+  /// " (N more not logged)" after a message let through, empty when none was dropped.
+  std::string note() const;
 
  private:
   std::chrono::steady_clock::duration period_;

@@ -14,6 +14,14 @@ namespace cell {
 int64_t realtime_ns();
 /// CLOCK_MONOTONIC now [ns]: for deadlines and intervals within one host.
 int64_t monotonic_ns();
+/// timespec <-> ns, for clock and timer system calls.
+inline int64_t to_ns(const timespec& t) { return int64_t(t.tv_sec) * 1000000000LL + t.tv_nsec; }
+inline timespec from_ns(int64_t ns) {
+  timespec t;
+  t.tv_sec = static_cast<time_t>(ns / 1000000000LL);
+  t.tv_nsec = static_cast<long>(ns % 1000000000LL);
+  return t;
+}
 
 class PeriodicTimer {
  public:
