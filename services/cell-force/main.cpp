@@ -28,6 +28,7 @@
 #include "cell/core/process.hpp"
 #include "cell/dds/participant.hpp"
 #include "cell/dds/topics.hpp"
+#include "cell/dds/wrench.hpp"
 #include "cellPubSubTypes.h"
 
 using namespace cell;
@@ -58,9 +59,9 @@ class ForceService : public eprosima::fastdds::dds::DataReaderListener {
   // Fast DDS's thread, a wrench sample arrived: the control step, at once.
   void on_data_available(eprosima::fastdds::dds::DataReader*) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    // A sample flagged stale or untared is no measurement: the task holds still as if
-    // none had come, and fails once the last good one is older than the deadline.
-    if (wrenches_.take_latest(incoming_) == 0 || (incoming_.flags() & (msg::WRENCH_STALE | msg::WRENCH_UNTARED)))
+    // no measurement: the task holds still as if none had come, and fails once the last
+    // good one is older than the deadline
+    if (wrenches_.take_latest(incoming_) == 0 || !cell::dds::is_measurement(incoming_))
       return;
     const int64_t now = monotonic_ns();
     wrench_ = incoming_;
@@ -130,7 +131,7 @@ class ForceService : public eprosima::fastdds::dds::DataReaderListener {
       return reject(r, e.what());
     }
     if (!wrench_fresh(now)) return reject(r, "no fresh wrench from cell-sensor; robot not moved");
-    if (wrench_.flags() != 0) return reject(r, "the sensor flags its samples (" + flags_text(wrench_.flags()) + ")");
+    if (wrench_.flags() != 0) return reject(r, "the sensor flags its samples (" + cell::dds::flags_text(wrench_.flags()) + ")");
     if (!state_fresh(now)) return reject(r, "no fresh state from cell-motion; robot not moved");
     if (state_.mode() == msg::MODE_FAULT) return reject(r, "robot in fault: " + state_.fault_reason().to_string());
 
@@ -145,15 +146,6 @@ class ForceService : public eprosima::fastdds::dds::DataReaderListener {
     supervisor_->start(measurement());
     log_info("task " + std::to_string(r.task_id()) + " started: " + strategy);
     publish_status();
-  }
-
-  static std::string flags_text(uint32_t f) {
-    std::string t;
-    if (f & msg::WRENCH_STALE) t += "stale ";
-    if (f & msg::WRENCH_SATURATED) t += "saturated ";
-    if (f & msg::WRENCH_UNTARED) t += "untared ";
-    if (!t.empty()) t.pop_back();
-    return t;
   }
 
   control::Measurement measurement() const {
@@ -180,7 +172,7 @@ class ForceService : public eprosima::fastdds::dds::DataReaderListener {
       return finish(msg::TASK_FAILED,
                     "no fresh wrench from cell-sensor for " + std::to_string(age_ms) + " ms (deadline " +
                         std::to_string(long(config_.wrench_timeout * 1e3)) + " ms; " +
-                        (incoming_.flags() ? "samples flagged " + flags_text(incoming_.flags())
+                        (incoming_.flags() ? "samples flagged " + cell::dds::flags_text(incoming_.flags())
                                            : "no sample after seq " + std::to_string(wrench_.header().seq())) +
                         "); robot stopped");
     }

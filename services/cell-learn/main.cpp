@@ -21,6 +21,7 @@
 #include "cell/dds/participant.hpp"
 #include "cell/dds/task_client.hpp"
 #include "cell/dds/topics.hpp"
+#include "cell/dds/wrench.hpp"
 #include "cell/learning/reference_trajectory.hpp"
 #include "cell/learning/run_recording.hpp"
 #include "cellPubSubTypes.h"
@@ -132,9 +133,7 @@ class LearnService {
   }
 
   void record(int64_t now) {
-    // a sample flagged stale or untared is no measurement (cell-force ignores it too); a
-    // stale one is stamped when the sensor gave up waiting, later than the next real one
-    if (!recorder_ || !have_state_ || (wrench_.flags() & (msg::WRENCH_STALE | msg::WRENCH_UNTARED))) return;
+    if (!recorder_ || !have_state_ || !cell::dds::is_measurement(wrench_)) return;
     if (t0_ns_ == 0) t0_ns_ = wrench_.header().stamp_ns();
     learning::RecordedSample s;
     s.t = double(wrench_.header().stamp_ns() - t0_ns_) * 1e-9;
