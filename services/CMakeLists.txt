@@ -19,7 +19,7 @@ cell_service(cell-sim cell-sim/main.cpp)
 target_link_libraries(cell-sim PRIVATE cell::sim cell::dds)
 
 cell_service(cellctl cellctl/main.cpp cellctl/introspect.cpp)
-target_link_libraries(cellctl PRIVATE cell::control cell::dds cell::introspection)
+target_link_libraries(cellctl PRIVATE cell::control cell::dds cell::introspection cell::learning)
 
 cell_service(cell-calibrate cell-calibrate/main.cpp)
 target_link_libraries(cell-calibrate PRIVATE cell::calibration cell::calibration_procedure cell::evaluation cell::dds)

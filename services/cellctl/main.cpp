@@ -42,6 +42,7 @@
 #include "cell/dds/participant.hpp"
 #include "cell/dds/task_client.hpp"
 #include "cell/dds/topics.hpp"
+#include "cell/learning/run_recording.hpp"
 #include "cellPubSubTypes.h"
 #include "cellTypeObject.h"
 #include "introspect.hpp"
@@ -186,12 +187,16 @@ int cmd_task(const Options& o) {
     while (wrenches.take(wrench)) {
       if (!csv || !have_state || !started) continue;
       if (t0 == 0) t0 = wrench.header().stamp_ns();
-      const auto& f = wrench.force();
-      const auto& m = wrench.torque();
-      const auto& p = state.pose();
-      std::fprintf(csv, "%.4f,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%llu\n",
-                   double(wrench.header().stamp_ns() - t0) * 1e-9, p[0], p[1], p[2], p[3], f[0], f[1], f[2], m[0], m[1],
-                   m[2], static_cast<unsigned long long>(wrench.header().seq()));
+      learning::RecordedSample s;  // a run recording's row, then the wrench's seq
+      s.t = double(wrench.header().stamp_ns() - t0) * 1e-9;
+      for (int i = 0; i < 4; ++i) s.pose[i] = state.pose()[i];
+      for (int i = 0; i < 3; ++i) {
+        s.force[i] = wrench.force()[i];
+        s.torque[i] = wrench.torque()[i];
+      }
+      char row[320];
+      if (learning::format_run_row(s, row, sizeof row) > 0)
+        std::fprintf(csv, "%s,%llu\n", row, static_cast<unsigned long long>(wrench.header().seq()));
       if (++rows % 100 == 0) std::fflush(csv);  // what was written survives a kill
     }
     return true;

@@ -45,14 +45,19 @@ RunRecorder::~RunRecorder() {
   }
 }
 
+std::size_t format_run_row(const RecordedSample& s, char* buf, std::size_t size) {
+  const int n = std::snprintf(buf, size, "%.6f,%.7f,%.7f,%.7f,%.7f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f", s.t, s.pose[0],
+                              s.pose[1], s.pose[2], s.pose[3], s.force[0], s.force[1], s.force[2], s.torque[0],
+                              s.torque[1], s.torque[2]);
+  return n > 0 && std::size_t(n) < size ? std::size_t(n) : 0;
+}
+
 bool RunRecorder::append(const RecordedSample& s, int64_t now_ns) {
   char line[320];
-  // t to the microsecond: two samples can come well under 0.1 ms apart (a tick late by most
-  // of a period, then the next on time), and the learning needs their times apart
-  const int n = std::snprintf(line, sizeof line, "%.6f,%.7f,%.7f,%.7f,%.7f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f\n", s.t,
-                              s.pose[0], s.pose[1], s.pose[2], s.pose[3], s.force[0], s.force[1], s.force[2],
-                              s.torque[0], s.torque[1], s.torque[2]);
-  if (n <= 0 || n >= int(sizeof line) || !write_all(fd_, line, size_t(n))) return false;
+  std::size_t n = format_run_row(s, line, sizeof line - 1);
+  if (n == 0) return false;
+  line[n++] = '\n';
+  if (!write_all(fd_, line, n)) return false;
   ++rows_;
   return sync(now_ns);
 }

@@ -26,6 +26,11 @@ struct RecordedSample {
   double torque[3] = {0, 0, 0};
 };
 
+/// Writes `s` as one CSV row, "t,x,y,z,theta,fx,fy,fz,mx,my,mz", without the newline, into
+/// `buf`; returns its length (0 if it does not fit). t to the microsecond: two samples can come
+/// well under 0.1 ms apart (a tick late by most of a period, then the next on time).
+std::size_t format_run_row(const RecordedSample& s, char* buf, std::size_t size);
+
 class RunRecorder {
  public:
   /// Creates (truncates) `path`. @throw LearningError if it cannot.
