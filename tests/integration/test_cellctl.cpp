@@ -24,12 +24,7 @@ namespace {
 
 const std::string kCellctl = std::string(CELL_SERVICES_DIR) + "/cellctl";
 
-std::string test_name() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return std::string(info->test_suite_name()) + "." + info->name();
-}
-
-std::string log_dir() { return std::string(CELL_TEST_LOG_DIR) + "/" + test_name(); }
+std::string log_dir() { return test::test_log_dir(); }
 
 struct CtlResult {
   int code = -1;

@@ -22,8 +22,7 @@ constexpr double kPinsX = 0.55, kSeatZ = 0.04, kStartZ = 0.065;
 class LearningProcesses : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    log_dir_ = std::string(CELL_TEST_LOG_DIR) + "/" + info->test_suite_name() + "." + info->name();
+    log_dir_ = test::test_log_dir();
     fs::remove_all(log_dir_);
     // cell-learn resolves its relative learn.directory against $STATE_DIRECTORY
     state_dir_ = log_dir_ + "/state";
@@ -113,7 +112,7 @@ TEST_F(LearningProcesses, LearnsFromARecordedRunAndALateJoinerReceivesTheTraject
 // it gave up, later than the next real reading) or untared. The recording keeps only the
 // measurements, in time order.
 TEST(LearningRecorder, RecordsOnlyMeasurementsNotStaleOrUntaredSamples) {
-  const std::string dir = std::string(CELL_TEST_LOG_DIR) + "/LearningRecorder.RecordsOnlyMeasurements";
+  const std::string dir = test::test_log_dir();
   fs::remove_all(dir);
   const std::string state_dir = dir + "/state";
   fs::create_directories(state_dir);

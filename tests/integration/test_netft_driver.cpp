@@ -312,7 +312,7 @@ TEST(NetFtDriver, ReadAfterDeliverToOrASecondDeliverToIsRefused) {
 // rotated by the configured sensor yaw into the robot frame, on the DDS wrench topic.
 TEST(NetFtDriver, CellSensorPublishesTheTaredWrenchFromANetFt) {
   FakeNetFt fake;
-  const std::string dir = std::string(CELL_TEST_LOG_DIR) + "/NetFtDriver.CellSensorPublishesTheTaredWrenchFromANetFt";
+  const std::string dir = test::test_log_dir();
   std::filesystem::create_directories(dir);
   const std::string config = dir + "/cell-netft.yaml";
   std::ofstream(config) << "base: " << CELL_CONFIG_FILE << "\n"

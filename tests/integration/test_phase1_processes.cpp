@@ -20,10 +20,7 @@ namespace {
 constexpr double kPinsX = 0.55, kPinsY = 0.0, kSeatZ = 0.04, kStartZ = 0.065;
 const std::vector<std::string> kServices = {"cell-sim", "cell-sensor", "cell-motion", "cell-force"};
 
-std::string test_log_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return std::string(CELL_TEST_LOG_DIR) + "/" + info->test_suite_name() + "." + info->name();
-}
+using test::test_log_dir;
 
 class Phase1Processes : public ::testing::Test {
  protected:
@@ -191,7 +188,7 @@ TEST_F(Phase1Processes, NonFiniteJointSetPointIsRefusedByTheSimulatedArmWithAnEr
   ASSERT_FALSE(states.empty());
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(states.back().pose()[i], before.pose()[i], 1e-4) << "axis " << i;
   EXPECT_TRUE(procs_->running("cell-sim")) << "the simulated arm died of the bad set-point";
-  std::ifstream log(test_log_dir() + "/cell-sim.log");
+  std::ifstream log(procs_->log_of("cell-sim"));
   std::stringstream text;
   text << log.rdbuf();
   EXPECT_NE(text.str().find("joint set-point seq 424242 refused: position and velocity must be finite"),

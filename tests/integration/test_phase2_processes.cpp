@@ -55,10 +55,7 @@ evaluation::TaskResult in_process(const std::string& strategy) {
   return cell.run_task(strategy, {}, 120.0);
 }
 
-std::string log_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return std::string(CELL_TEST_LOG_DIR) + "/" + info->test_suite_name() + "." + info->name();
-}
+std::string log_dir() { return test::test_log_dir(); }
 
 TEST(Phase2Processes, CSurfaceInsertsTheFilterOverDdsAsInOneProcess) {
   const Outcome dds = over_dds("c-surface", log_dir());

@@ -30,14 +30,21 @@
 namespace cell::test {
 
 #ifdef CELL_TEST_LOG_DIR
-/// When a test fails, prints the end of each service log it wrote (CELL_TEST_LOG_DIR/
-/// Suite.Name/*.log), so that a CI run shows what the processes saw, not only the assertion.
+/// CELL_TEST_LOG_DIR/Suite.Name: a test's own directory for its services' logs and its files.
+inline std::string test_log_dir(const ::testing::TestInfo& info) {
+  return std::string(CELL_TEST_LOG_DIR) + "/" + info.test_suite_name() + "." + info.name();
+}
+/// The running test's directory.
+inline std::string test_log_dir() { return test_log_dir(*::testing::UnitTest::GetInstance()->current_test_info()); }
+
+/// When a test fails, prints the end of each service log it wrote (test_log_dir()/*.log), so
+/// that a CI run shows what the processes saw, not only the assertion.
 class PrintServiceLogsOnFailure : public ::testing::EmptyTestEventListener {
  public:
   void OnTestEnd(const ::testing::TestInfo& info) override {
     if (!info.result()->Failed()) return;
     namespace fs = std::filesystem;
-    const fs::path dir = fs::path(CELL_TEST_LOG_DIR) / (std::string(info.test_suite_name()) + "." + info.name());
+    const fs::path dir = test_log_dir(info);
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) return;
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
