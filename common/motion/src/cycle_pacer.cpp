@@ -27,7 +27,12 @@ CyclePacerConfig cycle_pacer_config_from_config(const ConfigNode& s, double peri
 }
 
 CyclePacer::CyclePacer(const CyclePacerConfig& config, int64_t now_ns)
-    : config_(config), grid_ns_(now_ns + config.period_ns - config.late_ns) {}
+    : config_(config),
+      slew_later_ns_(std::llround(double(config.slew_ns) *
+                                  std::min(1.0, config.lock_quantile / (1.0 - config.lock_quantile)))),
+      slew_earlier_ns_(std::llround(double(config.slew_ns) *
+                                    std::min(1.0, (1.0 - config.lock_quantile) / config.lock_quantile))),
+      grid_ns_(now_ns + config.period_ns - config.late_ns) {}
 
 int64_t CyclePacer::slot_offset_ns(int64_t arrival_ns) const {
   // Between the previous window's close and this one's opening, an arrival belongs to the
@@ -59,10 +64,8 @@ void CyclePacer::command_applied(int64_t arrival_ns) {
   // previous slot, not early for this one
   const int64_t offset = slot_offset_ns(arrival_ns);
   if (arrival_ns == newest_ns_) last_offset_ns_ = offset;
-  const double q = config_.lock_quantile;
-  const double later = std::min(1.0, q / (1.0 - q)), earlier = std::min(1.0, (1.0 - q) / q);
-  if (offset > 0) slew_sum_ns_ += std::llround(double(config_.slew_ns) * later);
-  if (offset < 0) slew_sum_ns_ -= std::llround(double(config_.slew_ns) * earlier);
+  if (offset > 0) slew_sum_ns_ += slew_later_ns_;
+  if (offset < 0) slew_sum_ns_ -= slew_earlier_ns_;
 }
 
 void CyclePacer::cycle_done(int64_t now_ns) {

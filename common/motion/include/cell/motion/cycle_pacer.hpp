@@ -73,6 +73,9 @@ class CyclePacer {
 
  private:
   CyclePacerConfig config_;
+  // a late command moves the grid later by slew_later_ns_, an early one earlier by
+  // slew_earlier_ns_: in the ratio that balances them at the lock quantile
+  int64_t slew_later_ns_, slew_earlier_ns_;
   int64_t grid_ns_;          ///< E_n of the next cycle
   bool locked_ = false;
   int cycles_without_command_ = 0;
