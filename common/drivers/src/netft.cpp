@@ -215,9 +215,9 @@ bool Sensor::deliver_to(std::function<void(const RawSample&)> on_reading) {
           if (callback_log_.allow()) log_error(std::string("netft: the reading's consumer threw: ") + e.what());
         }
       }
-      restart_if_silent(monotonic_ns());
       // 50 ms at most: the destructor's stop is seen within that
       have = receive(sample, 50000000);
+      if (!have) restart_if_silent(monotonic_ns());
     }
   });
   return true;
@@ -236,13 +236,19 @@ void Sensor::restart_if_silent(int64_t now_ns) {
 }
 
 bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
+  // at the sensor's rate a record is usually waiting: then one system call, no poll
+  const Datagram first = take_datagram(out);
+  if (first != Datagram::none) return first == Datagram::reading;
   pollfd pfd{fd_, POLLIN, 0};
   const int ms = static_cast<int>(std::max<int64_t>(1, (timeout_ns + 999999) / 1000000));
   const int ready = poll(&pfd, 1, ms);
   if (ready < 0 && errno != EINTR && error_log_.allow())
     log_error("netft: poll on the socket of " + endpoint_ + " failed: " + std::strerror(errno) +
               error_log_.note());
-  if (ready <= 0) return false;
+  return ready > 0 && take_datagram(out) == Datagram::reading;
+}
+
+Sensor::Datagram Sensor::take_datagram(RawSample& out) {
   uint8_t buffer[64];  // larger than a record: a longer datagram is seen as too long
   alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
   iovec iov{buffer, sizeof buffer};
@@ -254,13 +260,11 @@ bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
   const ssize_t n = recvmsg(fd_, &msg, MSG_DONTWAIT | MSG_TRUNC);
   if (n < 0) {
     // ECONNREFUSED: nothing listens at that port (an ICMP port unreachable came back)
-    if (errno != EAGAIN && errno != EWOULDBLOCK) {
-      last_errno_ = errno;
-      if (error_log_.allow())
-        log_error("netft: receiving from " + endpoint_ + " failed: " + std::strerror(errno) +
-                  error_log_.note());
-    }
-    return false;
+    if (errno == EAGAIN || errno == EWOULDBLOCK) return Datagram::none;
+    last_errno_ = errno;
+    if (error_log_.allow())
+      log_error("netft: receiving from " + endpoint_ + " failed: " + std::strerror(errno) + error_log_.note());
+    return Datagram::dropped;
   }
   int64_t stamp = 0;
   for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c))
@@ -275,13 +279,13 @@ bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
     if (size_log_.allow())
       log_warn("netft: a datagram of " + std::to_string(n) + " bytes from " + endpoint_ + " dropped: RDT records are " +
                std::to_string(kRecordSize) + " bytes" + size_log_.note());
-    return false;
+    return Datagram::dropped;
   }
   // the sequence first: a faulted record is not a lost one
   const SequenceTracker::Verdict verdict = sequence_.track(record.rdt_sequence);
   if (verdict == SequenceTracker::Verdict::old) {
     ++rejected_;
-    return false;
+    return Datagram::dropped;
   }
   if (verdict == SequenceTracker::Verdict::after_gap) {
     lost_.store(sequence_.lost());
@@ -300,7 +304,7 @@ bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
       log_error("netft: the sensor reports status " + hex(record.status) + " (record " +
                 std::to_string(record.rdt_sequence) + "): reading dropped; see the sensor's manual for the bits, and "
                 "sensor.netft.fault_status_mask for which of them drop a reading" + status_log_.note());
-    return false;
+    return Datagram::dropped;
   }
   last_good_ns_ = monotonic_ns();
   out.seq = sequence_.sequence();
@@ -310,7 +314,7 @@ bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
     out.reading.torque(i) = record.counts[3 + i] / config_.counts_per_torque;
   }
   check_rate(out.seq, out.stamp_ns);
-  return true;
+  return Datagram::reading;
 }
 
 // Once a stream is two seconds old: the filter is tuned for rate_hz, so a sensor set to

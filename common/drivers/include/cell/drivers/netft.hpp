@@ -109,6 +109,9 @@ class Sensor final : public ForceSensorDriver {
  private:
   // Waits for one datagram, at most `timeout_ns`; true with a good reading in `out`.
   bool receive(RawSample& out, int64_t timeout_ns);
+  // One datagram if one is waiting: a reading in `out`, dropped (reported), or none.
+  enum class Datagram { reading, dropped, none };
+  Datagram take_datagram(RawSample& out);
   // No good record for a while: the start request again, at most every kRestartPeriodNs.
   void restart_if_silent(int64_t now_ns);
   void check_rate(uint64_t sequence, int64_t stamp_ns);
