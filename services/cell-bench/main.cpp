@@ -1139,9 +1139,8 @@ int main(int argc, char** argv) {
   // Each round: the jitter floor (cyclictest at 1 kHz on the idle machine), then each
   // transport in a forked child (no DDS in this process, so fork is safe).
   base.cyclictest = find_in_path("cyclictest");
-  if (base.cyclictest.empty())
-    std::cerr << "cell-bench: cyclictest not installed (Debian package rt-tests): jitter floor and its ratios skipped"
-              << std::endl;
+  const std::string no_cyclictest = "cyclictest not installed (Debian package rt-tests): jitter floor and its ratios skipped";
+  if (base.cyclictest.empty()) std::cerr << "cell-bench: " << no_cyclictest << std::endl;
   // the UDP run's profiles, derived once (a bad profiles file fails here, before any round)
   std::string udp_profiles_xml;
   if (std::find(transports.begin(), transports.end(), "udp") != transports.end()) {
@@ -1165,7 +1164,7 @@ int main(int argc, char** argv) {
     }
     Cyclictest idle;
     if (base.cyclictest.empty()) {
-      idle.error = "cyclictest not installed (Debian package rt-tests): jitter floor and its ratios skipped";
+      idle.error = no_cyclictest;
     } else {
       std::cerr << "cell-bench: cyclictest, " << cyclictest_loops << " wake-ups at 1 kHz" << std::endl;
       const std::string log = round_base.out_dir + "/cyclictest-idle.log";
