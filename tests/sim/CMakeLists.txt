@@ -57,7 +57,7 @@ target_compile_definitions(test_phase2_learning PRIVATE
 add_test(NAME test_phase2_learning COMMAND test_phase2_learning)
 
 # The paper's claims as success rates over 20 random trials each, through cell-eval
-foreach(claim phase1-guarded phase1-active-compliance phase2 phase3-clean phase3-dust phase4-screw deterministic)
+foreach(claim phase1-guarded phase1-active-compliance phase2 phase3-clean phase3-dust phase4-screw deterministic interface)
   add_test(NAME paper_claim_${claim}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paper_claims.py $<TARGET_FILE:cell-eval> ${claim})
   set_tests_properties(paper_claim_${claim} PROPERTIES LABELS claims TIMEOUT 900)

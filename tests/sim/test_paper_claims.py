@@ -39,11 +39,52 @@ CLAIMS = {
 }
 
 
+def interface(cell_eval, out):
+    """What a user of cell-eval relies on besides the rates: the CSV's leading columns, one
+    row per strategy x start error x swept value, the PNG, and a bad flag refused."""
+    failures = []
+    table, png = os.path.join(out, "a.csv"), os.path.join(out, "a.png")
+    subprocess.run([cell_eval, "--phase", "1", "--strategy", "guarded,active-compliance", "--offset-mm", "0,3",
+                    "--trials", "2", "--seed", "5", "--csv", table, "--png", png], check=True,
+                   stdout=subprocess.DEVNULL)
+    with open(table) as f:
+        header = f.readline().strip().split(",")
+        rows = list(csv.reader(f))
+    leading = ["phase", "strategy", "variant", "offset_mm", "trials", "successes", "success_rate"]
+    if header[:7] != leading:
+        failures.append("CSV header starts %s, expected %s" % (header[:7], leading))
+    pairs = sorted((r[1], float(r[3])) for r in rows)
+    if pairs != [("active-compliance", 0.0), ("active-compliance", 3.0), ("guarded", 0.0), ("guarded", 3.0)]:
+        failures.append("rows %s, expected each strategy at 0 and 3 mm" % pairs)
+    with open(png, "rb") as f:
+        if f.read(8) != b"\x89PNG\r\n\x1a\n":
+            failures.append("%s is not a PNG" % png)
+    grid = os.path.join(out, "b.csv")
+    subprocess.run([cell_eval, "--phase", "1", "--strategy", "active-compliance", "--offset-mm", "2", "--trials", "1",
+                    "--sweep", "gain_xy=0.001,0.002", "--sweep", "gain_z=1e-4,2e-4", "--csv", grid], check=True,
+                   stdout=subprocess.DEVNULL)
+    with open(grid) as f:
+        params = sorted(r["params"] for r in csv.DictReader(f))
+    expected = sorted("gain_xy=%s;gain_z=%s" % (a, b) for a in ("0.001", "0.002") for b in ("0.0001", "0.0002"))
+    if params != expected:
+        failures.append("swept rows %s, expected the grid %s" % (params, expected))
+    bad = subprocess.run([cell_eval, "--phase", "5", "--strategy", "guarded"], capture_output=True, text=True)
+    if bad.returncode != 2 or "--phase: expected 1, 2, 3 or 4" not in bad.stderr:
+        failures.append("--phase 5: exit %d, %r" % (bad.returncode, bad.stderr[:200]))
+    for f in failures:
+        print("FAILED: " + f)
+    if not failures:
+        print("CSV columns, the sweep's grid, the PNG and a bad flag: as documented")
+    return 1 if failures else 0
+
+
 def main():
-    if len(sys.argv) < 3 or sys.argv[2] not in CLAIMS and sys.argv[2] != "deterministic":
-        sys.exit("usage: test_paper_claims.py CELL_EVAL {%s|deterministic}" % "|".join(CLAIMS))
+    if len(sys.argv) < 3 or sys.argv[2] not in CLAIMS and sys.argv[2] not in ("deterministic", "interface"):
+        sys.exit("usage: test_paper_claims.py CELL_EVAL {%s|deterministic|interface}" % "|".join(CLAIMS))
     cell_eval, claim = sys.argv[1], sys.argv[2]
     out = tempfile.mkdtemp(prefix="cell-claims-")
+    if claim == "interface":
+        return interface(cell_eval, out)
     if claim == "deterministic":
         # the same seed gives the same table, whatever the number of threads
         tables = []
