@@ -7,25 +7,25 @@ function(cell_service name)
 endfunction()
 
 cell_service(cell-sensor cell-sensor/main.cpp)
-target_link_libraries(cell-sensor PRIVATE cell::drivers cell::sensing cell::dds)
+target_link_libraries(cell-sensor PRIVATE cell::drivers cell::sensing cell::dds cell::dds_convert)
 
 cell_service(cell-motion cell-motion/main.cpp)
-target_link_libraries(cell-motion PRIVATE cell::drivers cell::motion cell::dds)
+target_link_libraries(cell-motion PRIVATE cell::drivers cell::motion cell::dds cell::dds_convert)
 
 cell_service(cell-force cell-force/main.cpp)
-target_link_libraries(cell-force PRIVATE cell::control cell::dds)
+target_link_libraries(cell-force PRIVATE cell::control cell::dds cell::dds_convert)
 
 cell_service(cell-sim cell-sim/main.cpp)
 target_link_libraries(cell-sim PRIVATE cell::sim cell::sim_devices cell::kinematics cell::dds)
 
 cell_service(cellctl cellctl/main.cpp cellctl/introspect.cpp)
-target_link_libraries(cellctl PRIVATE cell::control cell::dds cell::introspection cell::learning)
+target_link_libraries(cellctl PRIVATE cell::control cell::dds cell::dds_convert cell::introspection cell::learning)
 
 cell_service(cell-calibrate cell-calibrate/main.cpp)
 target_link_libraries(cell-calibrate PRIVATE cell::calibration cell::calibration_procedure cell::evaluation cell::dds)
 
 cell_service(cell-learn cell-learn/main.cpp)
-target_link_libraries(cell-learn PRIVATE cell::learning cell::dds)
+target_link_libraries(cell-learn PRIVATE cell::learning cell::dds cell::dds_convert)
 
 cell_service(cell-bench cell-bench/main.cpp)
 target_link_libraries(cell-bench PRIVATE cell::dds)

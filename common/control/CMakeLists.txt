@@ -6,9 +6,10 @@ add_library(cell_control
   src/active_compliance.cpp
   src/c_surface.cpp
   src/task_supervisor.cpp
+  src/task_runner.cpp
   src/force_config.cpp
   src/follow.cpp
   src/screw.cpp)
 target_include_directories(cell_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cell_control PUBLIC cell::kinematics cell::core cell::learning Eigen3::Eigen PRIVATE cell::warnings)
+target_link_libraries(cell_control PUBLIC cell::kinematics cell::motion cell::core cell::learning Eigen3::Eigen PRIVATE cell::warnings)
 add_library(cell::control ALIAS cell_control)

@@ -14,3 +14,9 @@ target_compile_definitions(cell_dds PRIVATE
   CELL_INSTALLED_PROFILES="${CMAKE_INSTALL_FULL_DATADIR}/cell/dds/profiles.xml"
   CELL_SOURCE_PROFILES="${CELL_SOURCE_DEPLOY_DIR}/dds/profiles.xml")
 add_library(cell::dds ALIAS cell_dds)
+
+# the IDL types <-> the domain types, for every service and tool
+add_library(cell_dds_convert src/convert.cpp)
+target_include_directories(cell_dds_convert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cell_dds_convert PUBLIC cell::msgs cell::control cell::motion cell::sensing cell::learning PRIVATE cell::warnings)
+add_library(cell::dds_convert ALIAS cell_dds_convert)

@@ -20,6 +20,7 @@
 #include "cell/core/log.hpp"
 #include "cell/core/periodic.hpp"
 #include "cell/core/process.hpp"
+#include "cell/dds/convert.hpp"
 #include "cell/dds/participant.hpp"
 #include "cell/dds/task_client.hpp"
 #include "cell/dds/topics.hpp"
@@ -154,13 +155,7 @@ class LearnService {
   void record(int64_t now) {
     if (!recorder_ || !have_state_ || !cell::dds::is_measurement(wrench_)) return;
     if (t0_ns_ == 0) t0_ns_ = wrench_.header().stamp_ns();
-    learning::RecordedSample s;
-    s.t = double(wrench_.header().stamp_ns() - t0_ns_) * 1e-9;
-    for (int i = 0; i < 4; ++i) s.pose[i] = state_.pose()[i];
-    for (int i = 0; i < 3; ++i) {
-      s.force[i] = wrench_.force()[i];
-      s.torque[i] = wrench_.torque()[i];
-    }
+    const learning::RecordedSample s = cell::dds::recorded_sample(wrench_, state_, t0_ns_);
     if (recorder_->append(s, now)) return;
     const std::string why = std::strerror(errno);
     if (!write_failed_) {
@@ -224,13 +219,7 @@ class LearnService {
     m.header().stamp_ns(realtime_ns());
     m.trajectory_id(trajectory_id_);
     m.source_task_id(source_task);
-    m.degree(t.degree());
-    for (const auto& cp : t.control_points()) {
-      msg::TrajectoryPoint p;
-      p.t(cp.t);
-      for (int i = 0; i < 4; ++i) p.pose()[i] = cp.pose(i);
-      m.points().push_back(p);
-    }
+    cell::dds::to_msg(t, m);
     trajectory_writer_.write(m);
   }
 

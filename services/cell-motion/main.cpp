@@ -19,6 +19,7 @@
 #include "cell/core/log.hpp"
 #include "cell/core/periodic.hpp"
 #include "cell/core/process.hpp"
+#include "cell/dds/convert.hpp"
 #include "cell/dds/participant.hpp"
 #include "cell/dds/topics.hpp"
 #include "cell/drivers/drivers.hpp"
@@ -34,34 +35,6 @@ const char* kUsage =
     "cell-motion: Cartesian servo of the SCARA\n"
     "usage: cell-motion --config FILE [--domain N] [--profiles FILE]\n"
     "reads the 'robot' and 'motion' sections of the cell configuration";
-
-msg::MotionMode to_msg(motion::Mode m) {
-  switch (m) {
-    case motion::Mode::hold: return msg::MODE_HOLD;
-    case motion::Mode::twist: return msg::MODE_TWIST;
-    case motion::Mode::pose: return msg::MODE_POSE;
-    case motion::Mode::stopped: return msg::MODE_STOPPED;
-    case motion::Mode::fault: return msg::MODE_FAULT;
-  }
-  return msg::MODE_FAULT;
-}
-
-motion::ServoCommand from_msg(const msg::MotionCommand& c) {
-  motion::ServoCommand s;
-  s.raw_kind = static_cast<int>(c.kind());
-  s.kind = c.kind() == msg::COMMAND_TWIST  ? motion::CommandKind::twist
-           : c.kind() == msg::COMMAND_POSE ? motion::CommandKind::pose
-                                           : motion::CommandKind::stop;
-  for (int i = 0; i < 4; ++i) {
-    s.twist(i) = c.twist()[i];
-    s.pose(i) = c.pose()[i];
-  }
-  s.linear_speed = c.speed_limit()[0];
-  s.angular_speed = c.speed_limit()[1];
-  s.seq = c.header().seq();
-  s.answers_wrench_seq = c.answers_wrench_seq();
-  return s;
-}
 
 // The servo cycle, run by whichever thread finds it due (CyclePacer decides when): the
 // command reader's listener, when a command is due at its arrival, which is the usual case
@@ -191,7 +164,7 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
       pacer_.command_applied(arrival_ns_[head_]);
       head_ = (head_ + 1) % kCapacity;
       --size_;
-      servo_.on_command(from_msg(command_), now);
+      servo_.on_command(cell::dds::from_msg(command_), now);
     }
     const motion::SetPoint sp = servo_.cycle(now);
     if (sp.valid) arm_.write_setpoint(sp.q, sp.qd);
@@ -207,8 +180,8 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
       state_.twist()[i] = twist(i);
       state_.target()[i] = servo_.target()(i);
     }
-    state_.mode(to_msg(servo_.mode()));
-    state_.faults(servo_.faults());
+    state_.mode(cell::dds::to_msg(servo_.mode()));
+    state_.faults(cell::dds::faults_to_msg(servo_.faults()));
     if (servo_.reason() != last_reason_ || servo_.mode() != last_mode_) {
       if (!servo_.reason().empty() && servo_.reason() != last_reason_) log_warn(servo_.reason());
       last_reason_ = servo_.reason();

@@ -13,6 +13,7 @@
 #include "cell/core/log.hpp"
 #include "cell/core/periodic.hpp"
 #include "cell/core/process.hpp"
+#include "cell/dds/convert.hpp"
 #include "cell/dds/participant.hpp"
 #include "cell/dds/topics.hpp"
 #include "cell/drivers/drivers.hpp"
@@ -48,9 +49,6 @@ class Acquisition {
     }
     if (stale_) log_info("sensor readings are back");
     stale_ = false;
-    uint32_t flags = 0;
-    if (p.saturated) flags |= msg::WRENCH_SATURATED;
-    if (!p.tared) flags |= msg::WRENCH_UNTARED;
     if (p.saturated != saturated_reported_) {
       p.saturated ? log_warn("sensor saturated") : log_info("sensor no longer saturated");
       saturated_reported_ = p.saturated;
@@ -65,11 +63,8 @@ class Acquisition {
     }
     was_tared_ = p.tared;
     out_.header().stamp_ns(raw.stamp_ns);
-    for (int i = 0; i < 3; ++i) {
-      out_.force()[i] = p.wrench.force(i);
-      out_.torque()[i] = p.wrench.torque(i);
-    }
-    publish(flags);
+    cell::dds::to_msg(p, out_);
+    publish(out_.flags());
   }
 
   // No reading within the deadline: say so, with the last values, flagged stale, once per

@@ -40,6 +40,7 @@
 #include "cell/core/number_text.hpp"
 #include "cell/core/periodic.hpp"
 #include "cell/core/process.hpp"
+#include "cell/dds/convert.hpp"
 #include "cell/dds/participant.hpp"
 #include "cell/dds/readiness.hpp"
 #include "cell/dds/task_client.hpp"
@@ -184,13 +185,7 @@ int cmd_task(const Options& o) {
     while (wrenches.take(wrench)) {
       if (!csv || !have_state || !started) continue;
       if (t0 == 0) t0 = wrench.header().stamp_ns();
-      learning::RecordedSample s;  // a run recording's row, then the wrench's seq
-      s.t = double(wrench.header().stamp_ns() - t0) * 1e-9;
-      for (int i = 0; i < 4; ++i) s.pose[i] = state.pose()[i];
-      for (int i = 0; i < 3; ++i) {
-        s.force[i] = wrench.force()[i];
-        s.torque[i] = wrench.torque()[i];
-      }
+      const learning::RecordedSample s = cell::dds::recorded_sample(wrench, state, t0);  // then the wrench's seq
       char row[320];
       if (learning::format_run_row(s, row, sizeof row) > 0)
         std::fprintf(csv, "%s,%llu\n", row, static_cast<unsigned long long>(wrench.header().seq()));

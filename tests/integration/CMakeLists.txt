@@ -74,3 +74,7 @@ cell_integration_test(integration_real_drivers SOURCES test_real_drivers_process
 # cell-sim's emulators of the real devices, seen by their own clients
 cell_integration_test(integration_device_emulators SOURCES test_device_emulators.cpp
   LIBS cell::sim_devices cell::drivers cell::device_protocols cell::warnings SERVICES cell-sim TIMEOUT 60)
+
+# the task rules are one copy: the services and the in-process cell decide alike
+cell_integration_test(integration_same_rules SOURCES test_same_rules.cpp
+  LIBS cell::dds cell::evaluation cell::warnings SERVICES ${cell_services} SERIAL TIMEOUT 120)

@@ -27,6 +27,8 @@ cell_unit_test(unit_c_surface       control/test_c_surface.cpp          cell::co
 cell_unit_test(unit_no_allocation   test_no_allocation.cpp              cell::motion cell::sensing cell::control)
 cell_unit_test(unit_screw           control/test_screw.cpp              cell::control)
 cell_unit_test(unit_follow control/test_follow.cpp cell::control cell::learning)
+cell_unit_test(unit_task_runner     control/test_task_runner.cpp        cell::control)
 cell_unit_test(unit_netft          drivers/test_netft.cpp              cell::drivers)
 target_compile_definitions(unit_netft PRIVATE CELL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config")
 cell_unit_test(unit_bcap_codec     drivers/test_bcap_codec.cpp         cell::device_protocols)
+cell_unit_test(unit_dds_convert     dds/test_convert.cpp                cell::dds_convert cell::dds)

@@ -174,7 +174,6 @@ TEST(NoAllocation, ServoTwistMode) {
       [](int i) {
         motion::ServoCommand c;
         c.kind = motion::CommandKind::twist;
-        c.raw_kind = 0;
         // back and forth along x and z: 0.5 s each way, stays inside the workspace
         const double s = (i / 500) % 2 == 0 ? 1.0 : -1.0;
         c.twist = Eigen::Vector4d(0.02 * s, 0.0, -0.01 * s, 0.1 * s);
@@ -211,7 +210,6 @@ TEST(NoAllocation, ServoPoseMode) {
       [](int i) {
         motion::ServoCommand c;
         c.kind = motion::CommandKind::pose;
-        c.raw_kind = 1;
         // alternate between two targets 10 mm apart, switching every 0.4 s
         const bool a = (i / 400) % 2 == 0;
         c.pose = Pose(0.553 + (a ? 0.0 : 0.01), a ? 0.0 : 0.005, a ? 0.09 : 0.08, a ? 0.0 : 0.05);

@@ -5,16 +5,6 @@
 
 namespace cell::evaluation {
 
-const char* to_string(TaskState s) {
-  switch (s) {
-    case TaskState::succeeded: return "succeeded";
-    case TaskState::failed: return "failed";
-    case TaskState::aborted: return "aborted";
-    case TaskState::rejected: return "rejected";
-  }
-  return "?";
-}
-
 CellConfig cell_config_from_file(const std::string& path) {
   const ConfigNode root = load_cell_config(path);
   CellConfig c;
@@ -64,79 +54,72 @@ void InProcessCell::reset_joints(uint64_t seed, const Joints& q) {
   }
   pipeline_ = std::make_unique<sensing::WrenchPipeline>(config_.sensor);
   servo_ = std::make_unique<motion::Servo>(kinematics_, config_.motion);
+  runner_ = std::make_unique<control::TaskRunner>(config_.force, static_cast<control::TaskRunnerOutput&>(*this));  // a fresh cell-force
+  status_ = control::TaskStatus{};
   wrench_ = sensing::Processed{};
   last_command_ = control::Command::stop();
   now_ns_ = 0;
-  wrench_seq_ = command_seq_ = first_command_seq_ = 0;
+  wrench_seq_ = 0;
+  sensor_silent_ = false;
   // the tare window at rest (the servo holds the measured position), up to the first
   // tared sample
-  for (int i = 0; i <= config_.sensor.tare_samples && !wrench_.tared; ++i) tick(nullptr, 0, nullptr);
+  for (int i = 0; i <= config_.sensor.tare_samples && !wrench_.tared; ++i) tick();
 }
 
 double InProcessCell::time() const { return sim_->time(); }
 
-control::Measurement InProcessCell::measurement(int64_t task_start_ns) const {
-  // as cell-force: time from the wrench stamps, the robot's measured pose and servo target
-  control::Measurement m;
-  m.time = double(now_ns_ - task_start_ns) * 1e-9;
-  m.force = wrench_.wrench.force;
-  m.torque = wrench_.wrench.torque;
-  m.wrench_seq = wrench_seq_;
-  m.pose = servo_->measured_pose();
-  m.target = servo_->target();
-  return m;
-}
-
-void InProcessCell::send(const control::Command& c) {
-  // as cell-motion's from_msg: kind, twist, pose, speed limits, sequence numbers
+void InProcessCell::send(const control::Command& c, uint64_t seq, uint64_t answers_wrench_seq) {
+  // as cell-dds's conversion of the message that cell-motion takes
   motion::ServoCommand s;
   s.kind = c.kind == control::CommandKind::twist  ? motion::CommandKind::twist
            : c.kind == control::CommandKind::pose ? motion::CommandKind::pose
                                                   : motion::CommandKind::stop;
-  s.raw_kind = c.kind == control::CommandKind::twist ? 0 : c.kind == control::CommandKind::pose ? 1 : 2;
   s.twist = c.twist;
   s.pose = c.pose;
   s.linear_speed = c.linear_speed;
   s.angular_speed = c.angular_speed;
-  s.seq = ++command_seq_;
-  s.answers_wrench_seq = wrench_seq_;
+  s.seq = seq;
+  s.answers_wrench_seq = answers_wrench_seq;
   servo_->on_command(s, now_ns_);
   last_command_ = c;
 }
 
-void InProcessCell::tick(control::TaskSupervisor* task, int64_t task_start_ns, control::StepResult* out) {
+void InProcessCell::publish(const control::TaskStatus& s) {
+  if (s.task_id == task_id_) status_ = s;
+}
+
+void InProcessCell::tick() {
   // cell-sim
   sim_->tick();
   now_ns_ += period_ns_;
-  // cell-motion reads the arm's state
+  // cell-motion reads the arm's state, cell-force takes the robot state
   servo_->on_joint_state(sim_->joint_position(), sim_->joint_velocity(), now_ns_);
-  // cell-sensor
-  const sim::RawReading raw = sim_->read_sensor();
-  sensing::Reading reading;
-  reading.force = raw.force;
-  reading.torque = raw.torque;
-  const sensing::Processed p = pipeline_->process(reading);
-  if (p.valid) {
-    wrench_ = p;
-    ++wrench_seq_;
-  }
-  // cell-force
-  if (task && out) {
-    constexpr uint32_t kRobotFaults = motion::kFaultCommandTimeout | motion::kFaultInvalidCommand |
-                                      motion::kFaultWorkspace | motion::kFaultJointLimit |
-                                      motion::kFaultDriverStale;
-    if (!wrench_.tared || wrench_.saturated) {
-      *out = control::StepResult{control::Outcome::failed, control::Command::stop(),
-                                 std::string("sensor sample flagged ") + (wrench_.saturated ? "saturated" : "untared") +
-                                     "; robot stopped"};
-    } else if (servo_->last_command_seq() >= first_command_seq_ && (servo_->faults() & kRobotFaults)) {
-      *out = control::StepResult{control::Outcome::failed, control::Command::stop(),
-                                 "robot stopped: " + servo_->reason()};
-    } else {
-      *out = task->step(measurement(task_start_ns));
+  robot_.pose = servo_->measured_pose();
+  robot_.target = servo_->target();
+  robot_.mode = servo_->mode();
+  robot_.faults = servo_->faults();
+  robot_.fault_reason = servo_->reason();
+  robot_.last_command_seq = servo_->last_command_seq();
+  runner_->on_state(robot_, now_ns_);
+  // cell-sensor, then cell-force's control step on its sample
+  if (!sensor_silent_) {
+    const sim::RawReading raw = sim_->read_sensor();
+    sensing::Reading reading;
+    reading.force = raw.force;
+    reading.torque = raw.torque;
+    const sensing::Processed p = pipeline_->process(reading);
+    if (p.valid) {
+      wrench_ = p;
+      sample_.seq = ++wrench_seq_;
+      sample_.stamp_ns = now_ns_;
+      sample_.force = p.wrench.force;
+      sample_.torque = p.wrench.torque;
+      sample_.saturated = p.saturated;
+      sample_.untared = !p.tared;
+      runner_->on_wrench(sample_, now_ns_);
     }
-    send(out->command);
   }
+  runner_->tick(now_ns_);
   // cell-motion's cycle, then the set-point to the arm
   const motion::SetPoint sp = servo_->cycle(now_ns_);
   if (sp.valid) sim_->set_joint_setpoint(sp.q, sp.qd);
@@ -144,7 +127,7 @@ void InProcessCell::tick(control::TaskSupervisor* task, int64_t task_start_ns, c
 
 void InProcessCell::idle(double seconds) {
   const long n = std::lround(seconds / config_.sim.tick_period);
-  for (long i = 0; i < n; ++i) tick(nullptr, 0, nullptr);
+  for (long i = 0; i < n; ++i) tick();
 }
 
 TaskResult InProcessCell::run_task(const std::string& strategy, const control::NamedValues& params,
@@ -164,28 +147,25 @@ TaskResult InProcessCell::run_task(const std::string& strategy, const control::N
     return res;
   };
 
-  // as cell-force's handle_request: build the strategy, check the cell is ready
-  std::unique_ptr<control::Strategy> s;
-  try {
-    const auto it = config_.force.defaults.find(strategy);
-    s = control::make_strategy(strategy, it == config_.force.defaults.end() ? control::NamedValues{} : it->second,
-                               params, "in-process task (" + strategy + ")", inputs);
-  } catch (const control::ParameterError& e) {
-    return finish(TaskState::rejected, e.what());
-  }
-  if (!wrench_.tared || wrench_.saturated) return finish(TaskState::rejected, "the sensor flags its samples");
-  if (servo_->mode() == motion::Mode::fault) return finish(TaskState::rejected, "robot in fault: " + servo_->reason());
-
-  control::TaskSupervisor supervisor(std::move(s), config_.force.limits);
+  runner_->set_inputs(inputs);
+  control::TaskRequest request;
+  request.task_id = ++task_id_;
+  request.strategy = strategy;
+  request.parameters = params;
   const int64_t start_ns = now_ns_;
-  first_command_seq_ = command_seq_ + 1;
-  supervisor.start(measurement(start_ns));
+  auto ended = [&] {
+    res.time = double(now_ns_ - start_ns) * 1e-9;
+    res.peak_force = status_.peak_force;
+    res.peak_torque = status_.peak_torque;
+    return finish(status_.state, status_.reason);
+  };
+  runner_->on_request(request, now_ns_);
+  if (!runner_->running()) return finish(status_.state, status_.reason);
 
   const long max_ticks = std::lround(timeout_s / config_.sim.tick_period);
   if (trace) trace->reserve(trace->size() + static_cast<std::size_t>(std::min(max_ticks, 2000000L)));
-  control::StepResult r;
   for (long k = 0; k < max_ticks; ++k) {
-    tick(&supervisor, start_ns, &r);
+    tick();
     if (trace) {
       const Pose p = servo_->measured_pose();
       const auto& f = wrench_.wrench.force;
@@ -195,20 +175,12 @@ TaskResult InProcessCell::run_task(const std::string& strategy, const control::N
       trace->push_back({double(now_ns_ - start_ns) * 1e-9, p(0), p(1), p(2), p(3), f(0), f(1), f(2), m(0), m(1),
                         m(2), v(0), v(1), v(2), v(3)});
     }
-    if (r.outcome != control::Outcome::running) {
-      res.time = double(now_ns_ - start_ns) * 1e-9;
-      res.peak_force = supervisor.peak_force();
-      res.peak_torque = supervisor.peak_torque();
-      return finish(r.outcome == control::Outcome::succeeded ? TaskState::succeeded : TaskState::failed, r.reason);
-    }
+    if (!runner_->running()) return ended();
   }
-  // aborted: stop first, then report (the stop is applied by the next servo cycle)
-  send(control::Command::stop());
-  tick(nullptr, 0, nullptr);
-  res.time = double(now_ns_ - start_ns) * 1e-9;
-  res.peak_force = supervisor.peak_force();
-  res.peak_torque = supervisor.peak_torque();
-  return finish(TaskState::aborted, "no result within " + std::to_string(timeout_s) + " s; robot stopped");
+  // stop first, then report (the stop is applied by the next servo cycle)
+  runner_->abort("no result within " + std::to_string(timeout_s) + " s; robot stopped");
+  tick();
+  return ended();
 }
 
 TaskResult InProcessCell::move_to(const Pose& pose, double speed, double timeout_s) {

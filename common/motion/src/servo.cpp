@@ -125,9 +125,9 @@ bool Servo::on_command(const ServoCommand& c, int64_t now_ns) {
     stop(kFaultInvalidCommand, "rejected a command with a non-finite value; robot stopped");
     return false;
   }
-  if (c.raw_kind < 0 || c.raw_kind > 2) {
+  if (c.kind == CommandKind::unknown) {
     stop(kFaultInvalidCommand, "rejected a command of unknown kind " + std::to_string(c.raw_kind) +
-                                   " (allowed: 0 twist, 1 pose, 2 stop); robot stopped");
+                                   " (allowed: COMMAND_TWIST, COMMAND_POSE, COMMAND_STOP); robot stopped");
     return false;
   }
   if (c.linear_speed < 0 || c.angular_speed < 0) {

@@ -53,7 +53,6 @@ ServoConfig servo_config() {
 ServoCommand twist(const Eigen::Vector4d& v, uint64_t seq = 1) {
   ServoCommand c;
   c.kind = CommandKind::twist;
-  c.raw_kind = 0;
   c.twist = v;
   c.seq = seq;
   return c;
@@ -62,7 +61,6 @@ ServoCommand twist(const Eigen::Vector4d& v, uint64_t seq = 1) {
 ServoCommand pose(const Pose& p, double linear_speed = 0.0, double angular_speed = 0.0) {
   ServoCommand c;
   c.kind = CommandKind::pose;
-  c.raw_kind = 1;
   c.pose = p;
   c.linear_speed = linear_speed;
   c.angular_speed = angular_speed;
@@ -72,7 +70,6 @@ ServoCommand pose(const Pose& p, double linear_speed = 0.0, double angular_speed
 ServoCommand stop_command() {
   ServoCommand c;
   c.kind = CommandKind::stop;
-  c.raw_kind = 2;
   return c;
 }
 
@@ -291,6 +288,7 @@ TEST_F(ServoTest, UnknownKindOrNegativeSpeedIsRejected) {
     ASSERT_TRUE(servo_.on_command(twist(Eigen::Vector4d(0.01, 0, 0, 0)), now_));
     tick();
     ServoCommand c = twist(Eigen::Vector4d(0.01, 0, 0, 0));
+    c.kind = CommandKind::unknown;
     c.raw_kind = raw;
     EXPECT_FALSE(servo_.on_command(c, now_));
     EXPECT_EQ(servo_.mode(), Mode::stopped);

@@ -1,20 +1,19 @@
 #pragma once
 // The cell in one process: the components the services run (CellSim for cell-sim,
-// WrenchPipeline for cell-sensor, Servo for cell-motion, TaskSupervisor and the strategies
-// for cell-force) wired directly, without DDS, stepped deterministically as fast as the
+// WrenchPipeline for cell-sensor, Servo for cell-motion, TaskRunner for cell-force) wired
+// directly, without DDS, stepped deterministically as fast as the
 // CPU allows. Same YAML sections, same parsing functions, same strategy code, so a task
 // here and a task over DDS from the same start give the same outcome (not the same
 // samples: over DDS the processes are paced by the wall clock and see each other's data
 // a cycle or two late).
 //
 // One tick (the sim's tick_period, 1 ms) does, in order:
-//   CellSim::tick -> Servo::on_joint_state (the arm's state) -> CellSim::read_sensor ->
-//   WrenchPipeline::process -> [a task runs] TaskSupervisor::step on a Measurement built
-//   as cell-force builds it (wrench + the servo's measured pose and target) ->
-//   Servo::on_command (the control::Command translated as cell-motion translates the
-//   message) -> Servo::cycle -> CellSim::set_joint_setpoint.
-// A task ends as in cell-force: a flagged wrench (untared, saturated) or a robot fault
-// fails it; on any end the robot is sent a stop first, then the result is reported.
+//   CellSim::tick -> Servo::on_joint_state (the arm's state) -> TaskRunner::on_state ->
+//   CellSim::read_sensor -> WrenchPipeline::process -> TaskRunner::on_wrench (a running
+//   task's control step; its commands to Servo::on_command) -> TaskRunner::tick ->
+//   Servo::cycle -> CellSim::set_joint_setpoint.
+// Tasks are admitted, run and ended by cell-force's own TaskRunner, on the simulator's
+// clock: the same rules, the same reasons.
 //
 // Not thread-safe; one InProcessCell per thread. Many cells may share one SceneModel.
 
@@ -26,7 +25,7 @@
 
 #include "cell/control/force_config.hpp"
 #include "cell/control/strategy.hpp"
-#include "cell/control/task_supervisor.hpp"
+#include "cell/control/task_runner.hpp"
 #include "cell/kinematics/scara.hpp"
 #include "cell/motion/servo.hpp"
 #include "cell/sensing/wrench_pipeline.hpp"
@@ -60,8 +59,8 @@ struct TraceRow {
 };
 using Trace = std::vector<TraceRow>;
 
-enum class TaskState { succeeded, failed, aborted, rejected };
-const char* to_string(TaskState s);
+using control::TaskState;
+using control::to_string;
 
 struct TaskResult {
   TaskState state = TaskState::rejected;
@@ -79,7 +78,7 @@ struct TaskResult {
   bool succeeded() const { return state == TaskState::succeeded; }
 };
 
-class InProcessCell {
+class InProcessCell : control::TaskRunnerOutput {
  public:
   /// @throw ConfigError (configuration), SimError (scene)
   explicit InProcessCell(const std::string& config_path);
@@ -102,13 +101,16 @@ class InProcessCell {
 
   /// Runs one task to its end or for at most `timeout_s` of simulated time (then it is
   /// aborted, the robot stopped). Defaults from force.strategies, overridden by `params`.
-  /// A bad parameter or a cell not ready (flagged wrench, robot fault) gives `rejected`.
+  /// A bad parameter or a cell not ready (TaskRunner's admission) gives `rejected`.
   TaskResult run_task(const std::string& strategy, const control::NamedValues& params, double timeout_s,
                       Trace* trace = nullptr, const control::StrategyInputs& inputs = {});
   /// The `move` strategy to `pose` (speed 0: its default). 
   TaskResult move_to(const Pose& pose, double speed = 0.0, double timeout_s = 30.0);
   /// Ticks with no task for `seconds` (the servo holds / stays stopped).
   void idle(double seconds);
+  /// The force/torque sensor stops sending readings (true) or sends again (false), as
+  /// cell-sim's SIM_FAULT_SENSOR_SILENT.
+  void set_sensor_silent(bool silent) { sensor_silent_ = silent; }
 
   double time() const;  ///< [s] simulated since the last reset
   Pose pose() const { return servo_->measured_pose(); }
@@ -121,9 +123,10 @@ class InProcessCell {
   const control::Command& last_command() const { return last_command_; }
 
  private:
-  void tick(control::TaskSupervisor* task, int64_t task_start_ns, control::StepResult* out);
-  control::Measurement measurement(int64_t task_start_ns) const;
-  void send(const control::Command& c);
+  void tick();
+  // control::TaskRunnerOutput: cell-force's commands go to the servo as cell-motion takes them
+  void send(const control::Command& c, uint64_t seq, uint64_t answers_wrench_seq) override;
+  void publish(const control::TaskStatus& s) override;
 
   CellConfig config_;
   std::shared_ptr<const sim::SceneModel> scene_;
@@ -131,13 +134,17 @@ class InProcessCell {
   std::unique_ptr<sim::CellSim> sim_;
   std::unique_ptr<sensing::WrenchPipeline> pipeline_;
   std::unique_ptr<motion::Servo> servo_;
+  std::unique_ptr<control::TaskRunner> runner_;
+  control::TaskStatus status_;  ///< the latest status the runner published
+  control::RobotSample robot_;
+  control::WrenchSample sample_;
   sensing::Processed wrench_;
   control::Command last_command_;
   int64_t period_ns_ = 1000000;
   int64_t now_ns_ = 0;       ///< servo clock [ns] since reset
   uint64_t wrench_seq_ = 0;
-  uint64_t command_seq_ = 0;
-  uint64_t first_command_seq_ = 0;
+  uint32_t task_id_ = 0;
+  bool sensor_silent_ = false;
 };
 
 }  // namespace cell::evaluation

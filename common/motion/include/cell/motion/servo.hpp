@@ -77,11 +77,11 @@ inline constexpr double kImplausibleSpeedFactor = 10.0;
 /// max_angular_speed, pose_linear_speed, pose_angular_speed, workspace{...}). @throw ConfigError
 ServoConfig servo_config_from_config(const ConfigNode& section);
 
-enum class CommandKind { twist, pose, stop };
+enum class CommandKind { twist, pose, stop, unknown };  ///< unknown: a kind on the wire this build does not know
 
 struct ServoCommand {
   CommandKind kind = CommandKind::stop;
-  int raw_kind = 0;                 ///< the kind as received, for validation messages
+  int raw_kind = 0;                 ///< the kind as received, for the message naming an unknown one
   Eigen::Vector4d twist = Eigen::Vector4d::Zero();
   Pose pose = Pose::Zero();
   double linear_speed = 0.0;        ///< 0 = default
