@@ -7,10 +7,10 @@ function(cell_service name)
 endfunction()
 
 cell_service(cell-sensor cell-sensor/main.cpp)
-target_link_libraries(cell-sensor PRIVATE cell::drivers cell::sensing cell::dds cell::dds_convert)
+target_link_libraries(cell-sensor PRIVATE cell::driver_factory cell::sensing cell::dds cell::dds_convert)
 
 cell_service(cell-motion cell-motion/main.cpp)
-target_link_libraries(cell-motion PRIVATE cell::drivers cell::motion cell::dds cell::dds_convert)
+target_link_libraries(cell-motion PRIVATE cell::driver_factory cell::motion cell::dds cell::dds_convert)
 
 cell_service(cell-force cell-force/main.cpp)
 target_link_libraries(cell-force PRIVATE cell::control cell::dds cell::dds_convert)

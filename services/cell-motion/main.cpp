@@ -22,7 +22,7 @@
 #include "cell/dds/convert.hpp"
 #include "cell/dds/participant.hpp"
 #include "cell/dds/topics.hpp"
-#include "cell/drivers/drivers.hpp"
+#include "cell/drivers/factory.hpp"
 #include "cell/motion/cycle_pacer.hpp"
 #include "cell/motion/servo.hpp"
 #include "cellPubSubTypes.h"

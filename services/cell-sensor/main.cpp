@@ -16,7 +16,7 @@
 #include "cell/dds/convert.hpp"
 #include "cell/dds/participant.hpp"
 #include "cell/dds/topics.hpp"
-#include "cell/drivers/drivers.hpp"
+#include "cell/drivers/factory.hpp"
 #include "cell/sensing/wrench_pipeline.hpp"
 #include "cellPubSubTypes.h"
 

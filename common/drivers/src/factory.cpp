@@ -1,7 +1,7 @@
 #include <stdexcept>
 
 #include "cell/drivers/bcap.hpp"
-#include "cell/drivers/drivers.hpp"
+#include "cell/drivers/factory.hpp"
 #include "cell/drivers/netft.hpp"
 #include "sim_drivers.hpp"
 

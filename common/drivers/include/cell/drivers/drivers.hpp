@@ -1,8 +1,8 @@
 #pragma once
-// Device interfaces of the cell and the factory that builds a driver from configuration
-// (`driver: sim | netft` for the sensor, see netft.hpp; `driver: sim | bcap` for the arm,
-// see bcap.hpp). Control code only sees these interfaces, never which driver
-// is behind them.
+// Device interfaces of the cell. Control code only sees these interfaces, never which driver
+// is behind them; cell/drivers/factory.hpp builds one from configuration. This library (the
+// interfaces, netft, bcap) does not link DDS; the simulated drivers, which reach cell-sim
+// over DDS, are in cell::sim_drivers.
 
 #include <chrono>
 #include <cstdint>
@@ -13,10 +13,6 @@
 #include "cell/core/config.hpp"
 #include "cell/kinematics/scara.hpp"
 #include "cell/sensing/wrench_pipeline.hpp"
-
-namespace cell::dds {
-class Participant;
-}
 
 namespace cell::drivers {
 
@@ -77,16 +73,5 @@ class ArmDriver {
     return false;
   }
 };
-
-/// What a driver may need from the service that owns it.
-struct DriverContext {
-  dds::Participant* participant = nullptr;  ///< for simulated devices reached over DDS
-  const ScaraGeometry* robot = nullptr;     ///< the configured arm: an arm driver checks the controller's against it
-};
-
-/// Builds the sensor driver named by `section.driver`. @throw ConfigError, std::runtime_error
-std::unique_ptr<ForceSensorDriver> make_force_sensor(const ConfigNode& section, const DriverContext& ctx);
-/// Builds the arm driver named by `section.driver`. @throw ConfigError, std::runtime_error
-std::unique_ptr<ArmDriver> make_arm(const ConfigNode& section, const DriverContext& ctx);
 
 }  // namespace cell::drivers
