@@ -16,7 +16,7 @@ force:
     # controlled) with a desired Fz well above the O-ring's ~16 N (the paper: "more than 10 N").
     active-compliance:
       force_z: 40                    # [N] well above the O-ring's ~16 N push-through force
-      gain_xy: 0.002                 # [m/s/N] as phase 1
+      gain: 0.002                    # [m/s/N] as phase 1
       gain_z: 0.0001                 # [m/s/N] as phase 1: 2.5 mm/s in free space
       max_speed: 0.01
       seat_z: 0.04                   # [m] TCP on the seat's floor

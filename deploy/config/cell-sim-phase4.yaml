@@ -27,7 +27,7 @@ force:
       angular_speed: 0.1             # [rad/s] 150 deg in ~26 s
       direction: -1                  # clockwise seen from above: the right-hand thread of phase4.xml
       speed: 0.005                   # [m/s] x, y: C-surface V_d
-      gain: 0.002                    # [m/s/N] x, y: C-surface k_p (as active compliance's gain_xy)
+      gain: 0.002                    # [m/s/N] x, y: C-surface k_p (as active compliance's)
       contact_force: 0.3             # [N] x, y: the law acts above this (6 sensor noise sigma)
       rotation_limit: 2.6179939      # [rad] 150 deg: the range the paper used
       regrasp: 0                     # no gripper command in this cell: stop at the limit

@@ -80,7 +80,7 @@ force:
     active-compliance:
       seat_z: 0.04
       force_z: 100
-      gain_xy: 0.002
+      gain: 0.002
       gain_z: 0.0001
       max_speed: 0.01
 

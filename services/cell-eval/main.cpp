@@ -5,7 +5,7 @@
 //
 //   cell-eval --phase 1 --strategy guarded,active-compliance --offset-mm 0:6:0.5 --trials 20 --seed 7
 //   cell-eval --phase 3 --variant dust --strategy active-compliance --offset-mm 0,2
-//   cell-eval --phase 1 --strategy active-compliance --sweep gain_xy=0.001:0.004:0.001
+//   cell-eval --phase 1 --strategy active-compliance --sweep gain=0.001:0.004:0.001
 
 #include <algorithm>
 #include <atomic>

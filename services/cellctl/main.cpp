@@ -336,14 +336,16 @@ int cmd_wait_ready(const Options& o) {
 }
 
 int cmd_strategies() {
-  for (const auto& name : control::strategy_names()) {
-    std::cout << name << "\n";
-    for (const auto& p : control::strategy_parameters(name)) {
+  for (const auto& s : control::strategy_registry()) {
+    std::cout << s.name << ": " << s.summary << "\n";
+    for (const auto& p : s.parameters()) {
       std::cout << "  " << p.name << " [" << p.unit << "] in [" << p.lo << ", " << p.hi << "]";
       if (p.optional) std::cout << ", optional";
       else if (!std::isnan(p.fallback)) std::cout << ", default " << p.fallback;
       else std::cout << ", required";
-      std::cout << ": " << p.help << "\n";
+      std::cout << ": " << p.help;
+      for (const auto& a : p.aliases) std::cout << " (also read as " << a << ")";
+      std::cout << "\n";
     }
   }
   return 0;

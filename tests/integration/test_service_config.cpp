@@ -79,10 +79,10 @@ TEST(ServiceConfig, MotionRejectsATimeoutShorterThanTwoPeriods) {
 }
 
 TEST(ServiceConfig, ForceRejectsAnUnknownStrategyParameter) {
-  const RunResult r = run_with_edit("cell-force", "      gain_xy: 0.002", "      gain_lateral: 0.002");
+  const RunResult r = run_with_edit("cell-force", "      gain: 0.002", "      gain_lateral: 0.002");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("force.strategies.active-compliance.gain_lateral"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("gain_xy"), std::string::npos) << "allowed names listed: " << r.output;
+  EXPECT_NE(r.output.find("gain [0, 0.1] m/s/N"), std::string::npos) << "allowed names listed: " << r.output;
 }
 
 TEST(ServiceConfig, ForceRejectsAStrategyDefaultOutOfRange) {

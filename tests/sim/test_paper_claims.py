@@ -61,11 +61,11 @@ def interface(cell_eval, out):
             failures.append("%s is not a PNG" % png)
     grid = os.path.join(out, "b.csv")
     subprocess.run([cell_eval, "--phase", "1", "--strategy", "active-compliance", "--offset-mm", "2", "--trials", "1",
-                    "--sweep", "gain_xy=0.001,0.002", "--sweep", "gain_z=1e-4,2e-4", "--csv", grid], check=True,
+                    "--sweep", "gain=0.001,0.002", "--sweep", "gain_z=1e-4,2e-4", "--csv", grid], check=True,
                    stdout=subprocess.DEVNULL)
     with open(grid) as f:
         params = sorted(r["params"] for r in csv.DictReader(f))
-    expected = sorted("gain_xy=%s;gain_z=%s" % (a, b) for a in ("0.001", "0.002") for b in ("0.0001", "0.0002"))
+    expected = sorted("gain=%s;gain_z=%s" % (a, b) for a in ("0.001", "0.002") for b in ("0.0001", "0.0002"))
     if params != expected:
         failures.append("swept rows %s, expected the grid %s" % (params, expected))
     bad = subprocess.run([cell_eval, "--phase", "5", "--strategy", "guarded"], capture_output=True, text=True)

@@ -8,7 +8,7 @@ namespace cell::control {
 const ParameterSpecs& ActiveComplianceStrategy::specs() {
   static const ParameterSpecs s = {
       {"force_z", "N", 1.0, 500.0, 100.0, false, "desired force along z (above the pins' deformation force)"},
-      {"gain_xy", "m/s/N", 0.0, 0.1, 2e-3, false, "lateral gain from force error to velocity"},
+      {"gain", "m/s/N", 0.0, 0.1, 2e-3, false, "x, y: force error to velocity (as every strategy's gain)", {"gain_xy"}},
       {"gain_z", "m/s/N", 1e-6, 0.1, 1e-4, false, "vertical gain from force error to velocity"},
       {"max_speed", "m/s", 1e-4, 0.1, 0.01, false, "saturation of each velocity component"},
       {"seat_z", "m", -1.0, 1.0, kNotGiven, true, "tool z when the parts are assembled"},
@@ -27,7 +27,7 @@ ActiveComplianceStrategy::ActiveComplianceStrategy(const Parameters& p)
       settle_time_(p.get("settle_time")),
       stall_time_(p.get("stall_time")) {
   law_.desired = Eigen::Vector3d(0, 0, p.get("force_z"));
-  law_.gain = Eigen::Vector3d(p.get("gain_xy"), p.get("gain_xy"), p.get("gain_z"));
+  law_.gain = Eigen::Vector3d(p.get("gain"), p.get("gain"), p.get("gain_z"));
   law_.max_speed = p.get("max_speed");
 }
 

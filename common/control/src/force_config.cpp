@@ -25,16 +25,11 @@ ForceConfig force_config_from_config(const ConfigNode& s) {
       ConfigNode one = strategies.section(name);
       NamedValues values;
       for (const auto& key : one.keys()) {
-        const ParameterSpec* spec = nullptr;
-        std::string allowed;
-        for (const auto& candidate : *specs) {
-          if (candidate.name == key) spec = &candidate;
-          allowed += (allowed.empty() ? "" : ", ") + candidate.name;
-        }
-        if (!spec) one.fail(key, "unknown parameter of " + name + "; allowed: " + allowed);
+        const ParameterSpec* spec = find_parameter(*specs, key);
+        if (!spec) one.fail(key, "unknown parameter of " + name + "; allowed: " + allowed_parameters(*specs));
         // null: a variant unsets what its base set; the strategy's own default applies
         if (!one.has(key)) continue;
-        values.emplace_back(key, one.number(key, spec->lo, spec->hi));
+        values.emplace_back(spec->name, one.number(key, spec->lo, spec->hi));
       }
       c.defaults[name] = values;
     }

@@ -64,7 +64,13 @@ TEST(Parameters, DefaultsFromTheSpecs) {
   EXPECT_DOUBLE_EQ(p.get("goal"), 0.2);
   EXPECT_FALSE(p.given("seat_z"));
   EXPECT_TRUE(p.given("speed"));
-  EXPECT_THROW(p.get("nonexistent"), std::out_of_range);
+  // a strategy reading a parameter it did not declare is a bug, named
+  try {
+    p.get("nonexistent");
+    ADD_FAILURE() << "an undeclared parameter was read";
+  } catch (const std::logic_error& e) {
+    EXPECT_CONTAINS(e.what(), "'nonexistent'");
+  }
 }
 
 TEST(Parameters, ConfigurationOverridesDefaultsAndRequestOverridesBoth) {
@@ -82,17 +88,53 @@ TEST(Parameters, ConfigurationOverridesDefaultsAndRequestOverridesBoth) {
   EXPECT_DOUBLE_EQ(p.get("speed"), 0.1);
 }
 
+TEST(Parameters, AFormerNameIsReadAsTheParameterItNames) {
+  // active compliance's lateral gain was gain_xy; configuration files in the wild use it
+  const ParameterSpecs& specs = strategy_parameters("active-compliance");
+  const ParameterSpec* gain = find_parameter(specs, "gain_xy");
+  ASSERT_NE(gain, nullptr);
+  EXPECT_EQ(gain->name, "gain");
+  const Parameters p = Parameters::resolve(specs, {{"gain_xy", 0.003}}, {}, "task 1 (active-compliance)");
+  EXPECT_DOUBLE_EQ(p.get("gain"), 0.003);
+  const Parameters q = Parameters::resolve(specs, {{"gain_xy", 0.003}}, {{"gain", 0.001}}, "task 1");
+  EXPECT_DOUBLE_EQ(q.get("gain"), 0.001) << "the request overrides the configuration, whichever name each used";
+}
+
+TEST(StrategyRegistry, EachStrategyIsMadeFromItsDeclaredParametersOnly) {
+  // every parameter a strategy reads is one it declares: a misspelt read is a logic_error here,
+  // not a surprise at a task's start
+  ASSERT_EQ(strategy_registry().size(), strategy_names().size());
+  for (const auto& info : strategy_registry()) {
+    SCOPED_TRACE(info.name);
+    EXPECT_GT(std::string(info.summary).size(), 10u);
+    NamedValues required;
+    for (const auto& spec : info.parameters())
+      if (!spec.optional && std::isnan(spec.fallback)) required.emplace_back(spec.name, spec.lo + 0.6 * (spec.hi - spec.lo));
+    try {
+      const auto s = make_strategy(info.name, {}, required, "registry test");
+      EXPECT_EQ(std::string(s->name()), info.name);
+    } catch (const ParameterError& e) {
+      // follow has no reference trajectory here; that is the only refusal expected
+      EXPECT_EQ(std::string(info.name), "follow") << e.what();
+    } catch (const std::logic_error& e) {
+      ADD_FAILURE() << e.what();
+    }
+  }
+  const std::string msg = parameter_error([] { make_strategy("c-surfase", {}, {}, "task 1"); });
+  for (const auto& name : strategy_names()) EXPECT_CONTAINS(msg, name);
+}
+
 TEST(Parameters, UnknownNameIsRejectedListingTheAllowedOnes) {
   std::string msg = parameter_error(
       [] { Parameters::resolve(test_specs(), {}, {{"goal", 0.2}, {"sped", 0.02}}, "task 7 (test)"); });
   EXPECT_CONTAINS(msg, "task 7 (test)");
   EXPECT_CONTAINS(msg, "'sped'");
-  EXPECT_CONTAINS(msg, "speed, force, seat_z, goal");
+  EXPECT_CONTAINS(msg, "speed [0.001, 0.1] m/s, force [1, 500] N, seat_z [-1, 1] m, goal [-1, 1] m");
   // in the configuration's defaults, too
   msg = parameter_error([] { Parameters::resolve(test_specs(), {{"forse", 1.0}}, {{"goal", 0.2}}, "task 7"); });
   EXPECT_CONTAINS(msg, "'forse'");
   EXPECT_CONTAINS(msg, "configuration");
-  EXPECT_CONTAINS(msg, "speed, force, seat_z, goal");
+  EXPECT_CONTAINS(msg, "speed [0.001, 0.1] m/s, force [1, 500] N, seat_z [-1, 1] m, goal [-1, 1] m");
 }
 
 TEST(Parameters, OutOfRangeIsRejectedNamingTheParameterAndRange) {
@@ -343,7 +385,7 @@ std::unique_ptr<Strategy> compliance(const NamedValues& request = {}) {
 }
 
 TEST(ActiveComplianceStrategy, CommandsTheLawWhileRunning) {
-  auto s = compliance({{"gain_xy", 2e-3}, {"gain_z", 5e-5}, {"max_speed", 0.01}});
+  auto s = compliance({{"gain", 2e-3}, {"gain_z", 5e-5}, {"max_speed", 0.01}});
   EXPECT_STREQ(s->name(), "active-compliance");
   s->start(at(0, Eigen::Vector3d::Zero()));
   const StepResult r = s->step(at(0.001, Eigen::Vector3d(2, -1, 0), 0.10));

@@ -26,10 +26,17 @@ struct ParameterSpec {
   double fallback;    ///< default; NaN with `optional` = "not given"
   bool optional = false;
   std::string help;
+  /// Former names, still accepted in configuration files and requests (read as `name`).
+  std::vector<std::string> aliases = {};
 };
 
 using ParameterSpecs = std::vector<ParameterSpec>;
 using NamedValues = std::vector<std::pair<std::string, double>>;
+
+/// The spec called `name` or having it as an alias; nullptr if none.
+const ParameterSpec* find_parameter(const ParameterSpecs& specs, const std::string& name);
+/// "name [unit] in [lo, hi]" for each, comma-separated: what a message lists as allowed.
+std::string allowed_parameters(const ParameterSpecs& specs);
 
 /// The resolved values of one strategy for one task.
 class Parameters {
@@ -42,7 +49,8 @@ class Parameters {
   /// Validates a set of defaults only (for configuration loading). @throw ParameterError
   static void check(const ParameterSpecs& specs, const NamedValues& values, const std::string& context);
 
-  double get(const std::string& name) const;  ///< @throw std::out_of_range for a bug
+  /// @throw std::logic_error naming `name` if the strategy did not declare it (a bug)
+  double get(const std::string& name) const;
   bool given(const std::string& name) const;  ///< false for an optional one left unset
 
  private:

@@ -84,15 +84,30 @@ class Strategy {
   }
 };
 
-/// Names accepted by make_strategy.
-const std::vector<std::string>& strategy_names();
-/// The parameters of a strategy (for validation of configuration and for help text).
-/// @throw ParameterError for an unknown name
-const ParameterSpecs& strategy_parameters(const std::string& name);
 /// What some strategies need beyond their parameters.
 struct StrategyInputs {
   std::shared_ptr<const learning::ReferenceTrajectory> reference;  ///< for "follow"
 };
+
+/// A strategy as the cell knows it, declared once in the registry (strategy.cpp): its name in
+/// task requests and configuration, what it does, its parameters and how to make it.
+/// cell-force, the in-process cell, `cellctl strategies` and cell-eval all go through it.
+struct StrategyInfo {
+  const char* name;
+  const char* summary;
+  const ParameterSpecs& (*parameters)();
+  /// @throw ParameterError for values valid one by one but not together
+  std::unique_ptr<Strategy> (*make)(const Parameters& p, const StrategyInputs& inputs);
+};
+const std::vector<StrategyInfo>& strategy_registry();
+/// @throw ParameterError naming the strategies there are
+const StrategyInfo& find_strategy(const std::string& name);
+
+/// Names accepted by make_strategy, in the registry's order.
+const std::vector<std::string>& strategy_names();
+/// The parameters of a strategy (for validation of configuration and for help text).
+/// @throw ParameterError for an unknown name
+const ParameterSpecs& strategy_parameters(const std::string& name);
 
 /// @throw ParameterError naming an unknown strategy or a bad parameter
 std::unique_ptr<Strategy> make_strategy(const std::string& name, const NamedValues& defaults,
