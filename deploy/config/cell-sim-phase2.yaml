@@ -1,11 +1,11 @@
 # The simulated cell for Phase 2 (paper 2.4): the filter into the manifold's curved passage,
-# deploy/scenes/phase2.xml. Starts from cell-sim.yaml (same robot, sensor and servo) and
+# deploy/scenes/phase2/scene.xml. Starts from cell-sim.yaml (same robot, sensor and servo) and
 # sets only what differs: the scene, the start, the Phase 2 strategies' defaults and the
 # learning thresholds. A null (~) unsets what the base sets.
 base: cell-sim.yaml
 
 sim:
-  scene: ../scenes/phase2.xml        # relative to this file
+  scene: ../scenes/phase2/scene.xml        # relative to this file
   # the start (the only a-priori position): grasp point at (0.446, -0.022, 0.06), theta = 0:
   # the filter's tip 4 mm before the front face and 6 mm beside the mouth (the Figure 5
   # situation: the tip will meet a face whose normal lies along the filter's axis)
@@ -18,7 +18,7 @@ force:
     active-compliance:
       seat_z: ~
     # Phase 2: the same rough direction, speed, gains and end-of-task rules for the three
-    # strategies; sensor_* = the F/T sensor's origin (phase2.xml: body 'table').
+    # strategies; sensor_* = the F/T sensor's origin (phase2/scene.xml: body 'table').
     c-surface:
       dir_x: 1.0                     # rough direction from the start toward the passage:
       dir_y: 0.5                     #   27 deg off the mouth's axis, toward the mouth (beyond the

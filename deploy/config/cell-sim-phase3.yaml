@@ -1,12 +1,12 @@
 # The simulated cell for Phase 3 (paper 2.5): the pump motor into the manifold, slide then
-# cylindrical seat, with Phase 1's active compliance: deploy/scenes/phase3.xml.
+# cylindrical seat, with Phase 1's active compliance: deploy/scenes/phase3/scene.xml.
 # cell-sim-phase3-dust.yaml is the same cell with dust in the slide (the paper's failure).
 # Starts from cell-sim.yaml (same robot, sensor and servo) and sets only what differs: the
 # scene, the start and the strategies' defaults.
 base: cell-sim.yaml
 
 sim:
-  scene: ../scenes/phase3.xml        # relative to this file
+  scene: ../scenes/phase3/scene.xml        # relative to this file
   # the start: TCP (the spigot's end) on the seat's axis at z = 0.10 m, theta = 0 (phase 1's
   # joints); tasks move it to their start (e.g. z = 0.08: the key 8 mm above the slide)
 

@@ -1,5 +1,5 @@
 # The simulated cell for the sensor-frame calibration (paper 2.2): the probe against the
-# ruler of deploy/scenes/ruler.xml. Starts from cell-sim.yaml (same robot, sensor and
+# ruler of deploy/scenes/ruler/scene.xml. Starts from cell-sim.yaml (same robot, sensor and
 # servo); the scene, the start, the hidden sensor yaw, the workspace's floor and the
 # calibration section differ. cell-sensor starts uncalibrated (sensor.sensor_yaw_deg = 0);
 # `cell-calibrate --simulate` measures the yaw and can write it into a copy of this file
@@ -7,7 +7,7 @@
 base: cell-sim.yaml
 
 sim:
-  scene: ../scenes/ruler.xml         # relative to this file
+  scene: ../scenes/ruler/scene.xml         # relative to this file
   sensor_yaw_deg: 7.3                # hidden mounting rotation of the F/T sensor: what calibration must find
   initial_joints: [-0.7988504798, 1.9702215667, 0.14, -1.1713710869]  # TCP (0.45, 0, 0.02), theta 0: on the robot's side of the ruler, at probing height
 
@@ -29,7 +29,7 @@ task: ~                              # the probing moves are cell-calibrate's
 
 calibration:                         # read by cell-calibrate --simulate / --cell (paper 2.2)
   # what the operator knows roughly: a point on the ruler's face toward the robot and the
-  # ruler's direction (true: face through (0.540219, 0.012079), 78 deg, deploy/scenes/ruler.xml;
+  # ruler's direction (true: face through (0.540219, 0.012079), 78 deg, deploy/scenes/ruler/scene.xml;
   # told 5 mm and 2 deg off, on purpose)
   ruler_point: [0.545, 0.010]        # [m] robot frame
   ruler_direction_deg: 80.0          # [deg] of the ruler's long axis from the base x axis

@@ -3,7 +3,7 @@
 # validated at start-up; an unknown or misspelt key is an error.
 
 sim:
-  scene: ../scenes/phase1.xml        # relative to this file
+  scene: ../scenes/phase1/scene.xml        # relative to this file
   tick_period: 0.001                 # [s] one exchange with the drivers: 1 kHz, as the services
   timestep: 0.00025                  # [s] physics step (4 per tick), see the scene's comment
   sensor_yaw_deg: 3.0                # hidden mounting rotation of the F/T sensor (cell-sensor is told it below)

@@ -26,7 +26,7 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 const std::vector<std::string> kServices = {"cell-sim", "cell-sensor", "cell-motion", "cell-force", "cell-learn"};
-// deploy/scenes/phase1.xml: the pins' axis, the seated plug's TCP height, the start height.
+// deploy/scenes/phase1/scene.xml: the pins' axis, the seated plug's TCP height, the start height.
 constexpr double kPinsX = 0.55, kPinsY = 0.0, kSeatZ = 0.04, kStartZ = 0.065;
 
 /// The deadlines the bounds are made of, from the cell's configuration.

@@ -25,7 +25,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// deploy/scenes/phase1.xml: the pins' axis and the TCP height of the seated plug.
+// deploy/scenes/phase1/scene.xml: the pins' axis and the TCP height of the seated plug.
 constexpr double kPinsX = 0.55, kPinsY = 0.0, kSeatZ = 0.04, kStartZ = 0.065;
 const std::vector<std::string> kServices = {"cell-sim", "cell-sensor", "cell-motion", "cell-force"};
 

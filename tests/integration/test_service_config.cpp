@@ -98,7 +98,7 @@ TEST(ServiceConfig, SimRejectsATimestepThatDoesNotDivideTheTick) {
 }
 
 TEST(ServiceConfig, SimRejectsAMissingScene) {
-  const RunResult r = run_with_edit("cell-sim", "scene: ../scenes/phase1.xml", "scene: ../scenes/nowhere.xml");
+  const RunResult r = run_with_edit("cell-sim", "scene: ../scenes/phase1/scene.xml", "scene: ../scenes/nowhere.xml");
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("nowhere.xml"), std::string::npos) << r.output;
 }

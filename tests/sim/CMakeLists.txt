@@ -74,6 +74,12 @@ target_compile_definitions(test_contact_prefilter PRIVATE
   CELL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config")
 add_test(NAME test_contact_prefilter COMMAND test_contact_prefilter)
 
+# every scene's arm against the robot section of the configuration that loads it
+add_executable(test_scenes test_scenes.cpp)
+target_link_libraries(test_scenes PRIVATE cell::evaluation mujoco::mujoco GTest::gtest_main cell::warnings)
+target_compile_definitions(test_scenes PRIVATE CELL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config")
+gtest_discover_tests(test_scenes PROPERTIES LABELS sim)
+
 # the simulated cell in one process: a layer of its own (scripts/test -L sim)
 set_tests_properties(test_cell_sim test_in_process_cell test_phase2 test_phase3 test_phase4 test_calibration_procedure
                      test_phase2_learning test_contact_prefilter PROPERTIES LABELS sim)

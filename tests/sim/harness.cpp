@@ -4,7 +4,7 @@
 
 namespace cell::sim::harness {
 
-std::string scene_path() { return std::string(CELL_SCENE_DIR) + "/phase1.xml"; }
+std::string scene_path() { return std::string(CELL_SCENE_DIR) + "/phase1/scene.xml"; }
 
 ScaraGeometry geometry() {
   ScaraGeometry g;

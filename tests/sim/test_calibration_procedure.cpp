@@ -1,5 +1,5 @@
 // The sensor-frame calibration procedure (paper, section 2.2) on the in-process cell with
-// deploy/config/cell-sim-ruler.yaml and deploy/scenes/ruler.xml: the robot hits the ruler
+// deploy/config/cell-sim-ruler.yaml and deploy/scenes/ruler/scene.xml: the robot hits the ruler
 // at 10 points, the fit recovers the simulator's hidden sensor yaw (sim.sensor_yaw_deg)
 // from a cell told 0; after the yaw is written into a copy of the configuration, the
 // wrench cell-sensor publishes is perpendicular to the ruler; bad input is rejected and
@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-// deploy/scenes/ruler.xml (ground truth): the ruler's long axis at 78 deg, its normal
+// deploy/scenes/ruler/scene.xml (ground truth): the ruler's long axis at 78 deg, its normal
 // toward the robot
 const Eigen::Vector2d kTrueNormal(-std::sin(78.0 * kDeg), std::cos(78.0 * kDeg));
 constexpr uint64_t kSeed = 7;
@@ -51,7 +51,7 @@ struct TempDeploy {
     fs::create_directories(dir / "scenes");
     fs::copy_file(config_path(), dir / "config" / "cell-sim-ruler.yaml");
     fs::copy_file(std::string(CELL_CONFIG_DIR) + "/cell-sim.yaml", dir / "config" / "cell-sim.yaml");
-    fs::copy_file(std::string(CELL_CONFIG_DIR) + "/../scenes/ruler.xml", dir / "scenes" / "ruler.xml");
+    fs::copy_file(std::string(CELL_CONFIG_DIR) + "/../scenes/ruler/scene.xml", dir / "scenes" / "ruler.xml");
     config = (dir / "config" / "cell-sim-ruler.yaml").string();
   }
   ~TempDeploy() {

@@ -14,7 +14,7 @@ using namespace cell::evaluation;
 
 namespace {
 
-// deploy/scenes/phase1.xml: the pins' axis and the TCP height of the seated plug
+// deploy/scenes/phase1/scene.xml: the pins' axis and the TCP height of the seated plug
 constexpr double kPinsX = 0.55, kPinsY = 0.0, kSeatZ = 0.04, kStartZ = 0.065;
 constexpr uint64_t kSeed = 7;
 

@@ -1,5 +1,5 @@
 // Phase 2 (the paper, section 2.4) in the in-process cell, deploy/config/cell-sim-phase2.yaml
-// and deploy/scenes/phase2.xml: from the same start (the filter's tip just before the
+// and deploy/scenes/phase2/scene.xml: from the same start (the filter's tip just before the
 // manifold's front face, beside the mouth) and the same rough direction, the C-surface
 // controller inserts the filter through the curved passage, turning it; the tool-frame
 // hybrid fails where the tip meets a face whose normal lies along the filter's axis (the
@@ -18,7 +18,7 @@ using namespace cell::evaluation;
 
 namespace {
 
-// deploy/scenes/phase2.xml (base frame)
+// deploy/scenes/phase2/scene.xml (base frame)
 constexpr double kFrontX = 0.55;                 ///< the manifold's front face
 constexpr double kSensorX = 0.60, kSensorY = 0.05;  ///< F/T sensor origin (body 'table')
 constexpr uint64_t kSeed = 21;

@@ -20,7 +20,7 @@ using namespace cell::evaluation;
 namespace {
 
 constexpr uint64_t kSeed = 21;
-// deploy/scenes/phase2.xml: the passive wrist's lateral stiffness, 2000 N/m
+// deploy/scenes/phase2/scene.xml: the passive wrist's lateral stiffness, 2000 N/m
 constexpr double kWristCompliance = 1.0 / 2000.0;
 
 std::vector<learning::RunSample> to_run(const Trace& trace) {

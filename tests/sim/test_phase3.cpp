@@ -1,9 +1,9 @@
 // Phase 3 (the paper, section 2.5) in the in-process cell: the pump motor into the manifold,
 // its key into a prismatic slide first, then its cylinder into the seat (deploy/scenes/
-// phase3.xml, deploy/config/cell-sim-phase3.yaml), with Phase 1's active compliance.
+// phase3/scene.xml, deploy/config/cell-sim-phase3.yaml), with Phase 1's active compliance.
 // Clean parts: it succeeds from 0 and a few mm of lateral error, the misalignment corrected
 // during the insertion, with Fz above 10 N at the end (the O-ring). Dust in the slide
-// (phase3_dust.xml, cell-sim-phase3-dust.yaml): the pinch and its friction need far more
+// (phase3_dust/scene.xml, cell-sim-phase3-dust.yaml): the pinch and its friction need far more
 // vertical force, the friction's moment about the gripper's axis turns the motor in the
 // grasp and bends the slide, the cylinder arrives tilted, the insertion jams and the task
 // is reported failed with the robot stopped. Fixed seeds; writes the runs as CSV.
@@ -21,7 +21,7 @@ using namespace cell::evaluation;
 
 namespace {
 
-// deploy/scenes/phase3.xml (base frame)
+// deploy/scenes/phase3/scene.xml (base frame)
 constexpr double kAxisX = 0.55, kAxisY = 0.0;  ///< the seat's axis
 constexpr double kSeatZ = 0.04;                ///< the seat's floor: TCP there = assembled
 constexpr double kStartZ = 0.08;               ///< the key 8 mm above the slide's chamfer

@@ -1,5 +1,5 @@
 // Phase 4 (the paper, section 2.6) in the in-process cell: the "screw" primitive screws the
-// plug into the manifold's thread (deploy/scenes/phase4.xml, deploy/config/
+// plug into the manifold's thread (deploy/scenes/phase4/scene.xml, deploy/config/
 // cell-sim-phase4.yaml), the grasp 2 mm off the plug's axis. After the first contact the
 // axial force stays within +-2 N of its 6 N target; the lateral forces oscillate with the
 // rotation angle (a sine of theta); the primitive stops at the robot's 150 deg rotation limit
@@ -21,7 +21,7 @@ using namespace cell::evaluation;
 
 namespace {
 
-// deploy/scenes/phase4.xml (base frame)
+// deploy/scenes/phase4/scene.xml (base frame)
 constexpr double kPlugX = 0.55, kPlugY = 0.0;  ///< the plug's axis
 constexpr double kGraspOffset = 0.002;         ///< [m] the socket's centre from the gripper's axis (tool x)
 constexpr double kStartZ = 0.067;              ///< TCP z: the drive pins 2 mm above the plug's drive

@@ -5,10 +5,10 @@
   the manifold until the gripper meets the manifold's front face. Only x, y and theta move;
   z is held constant. The controllers know only a start near the entry and a rough direction.
 
-  Frames and units: SI. World = robot base frame, as phase1.xml (origin on q1, z up). The
-  arm, wrist and servos are phase1.xml's, copied verbatim (same names, same parameters, so
-  CellSim loads this scene as it loads phase 1 and the robot section of the config is the
-  same, tool_length = 0.12). The TCP (site "tcp") is the grasp point: on the filter's axis,
+  Frames and units: SI. World = robot base frame, as phase1/scene.xml (origin on q1, z up). The
+  arm, wrist and servos are ../scara_arm.xml and ../scara_actuators.xml, as in every scene
+  (so the robot section of the config is the same, tool_length = 0.12); the tool in the
+  gripper is tool.xml beside this file. The TCP (site "tcp") is the grasp point: on the filter's axis,
   under the wrist axis, 0.12 m below the flange.
 
   Geometry (base frame, all in the plane z = 0.06 of the filter's axis):
@@ -35,7 +35,7 @@
 <mujoco model="cell_phase2">
   <compiler angle="radian" inertiafromgeom="auto"/>
 
-  <!-- phase1.xml's integration settings (same arm, same servos, same 4 steps per 1 ms tick);
+  <!-- phase1/scene.xml's integration settings (same arm, same servos, same 4 steps per 1 ms tick);
        the filter's contacts are softer than the plug's (below), so this step is ample. -->
   <option timestep="0.00025" gravity="0 0 -9.81" integrator="Euler" cone="pyramidal"
           iterations="100" tolerance="1e-10"/>
@@ -47,7 +47,7 @@
   </visual>
 
   <default>
-    <!-- arm, wrist and gripper body: visual only (as phase1.xml) -->
+    <!-- arm, wrist and gripper body: visual only (as phase1/scene.xml) -->
     <geom contype="0" conaffinity="0" group="1" rgba="0.75 0.75 0.8 1"/>
     <default class="filter">
       <!-- the filter and the gripper's jaws: moulded plastic, density 1200 kg/m^3 (assumption,
@@ -71,84 +71,7 @@
     <geom name="floor" type="plane" size="2 2 0.05" pos="0 0 -0.75" rgba="0.3 0.3 0.3 1"/>
     <geom name="pedestal" type="cylinder" size="0.1 0.65" pos="0 0 -0.1"/>
 
-    <!-- ============================== the SCARA ============================== -->
-    <!-- Datasheet-class 800 mm-reach SCARA (Epson LS20-804 class; limits and speeds are of that
-         class, not verified against one sheet): J1 +-132 deg, J2 +-149 deg, J3 420 mm stroke,
-         J4 +-360 deg; max speeds J1 7.3 rad/s, J2 11.5 rad/s, J3 1.1 m/s, J4 41.9 rad/s (the
-         speed limits are the controller's business: cell::ScaraGeometry::qd_max).
-         Armature = motor rotor inertia reflected through the gearbox / ball screw
-         (assumption: 1e-4 kg m^2 rotor, ratios 1:80, 1:50, 20 mm lead, 1:30). -->
-    <body name="link1" pos="0 0 0">
-      <!-- link 1: cast arm, 12 kg, centre of mass mid-link (assumption) -->
-      <inertial pos="0.2 0 0.55" mass="12" diaginertia="0.05 0.25 0.25"/>
-      <joint name="q1" type="hinge" axis="0 0 1" limited="true" range="-2.30 2.30"
-             armature="0.64" damping="0"/>
-      <geom type="capsule" fromto="0 0 0.55 0.45 0 0.55" size="0.06"/>
-      <body name="link2" pos="0.45 0 0">
-        <!-- link 2 with the J3/J4 motors at its end: 8 kg (assumption) -->
-        <inertial pos="0.2 0 0.6" mass="8" diaginertia="0.03 0.12 0.12"/>
-        <joint name="q2" type="hinge" axis="0 0 1" limited="true" range="-2.60 2.60"
-               armature="0.25" damping="0"/>
-        <geom type="capsule" fromto="0 0 0.6 0.35 0 0.6" size="0.05"/>
-        <!-- the quill (ball-screw spline): body frame = flange, qpos(q3) = flange height -->
-        <body name="quill" pos="0.35 0 0">
-          <!-- spline shaft, 0.6 m, 2 kg (assumption) -->
-          <inertial pos="0 0 0.3" mass="2" diaginertia="0.06 0.06 0.0002"/>
-          <joint name="q3" type="slide" axis="0 0 1" limited="true" range="0 0.42"
-                 armature="10" damping="0"/>
-          <geom type="cylinder" fromto="0 0 0 0 0 0.6" size="0.0125"/>
-          <body name="flange" pos="0 0 0">
-            <!-- flange and the fixed plate of the wrist: 0.3 kg (assumption) -->
-            <inertial pos="0 0 -0.01" mass="0.3" diaginertia="3e-4 3e-4 5e-4"/>
-            <joint name="q4" type="hinge" axis="0 0 1" limited="true" range="-6.28 6.28"
-                   armature="0.009" damping="0"/>
-            <geom type="cylinder" fromto="0 0 0 0 0 -0.02" size="0.04"/>
-            <!-- passive compliant wrist (the paper's parallel wrist used passively): two
-                 horizontal slides in the tool frame with springs and dampers.
-                 stiffness 2000 N/m: 5 N at full travel (assumption: soft enough that
-                 the chamfer's lateral force centres the plug, see the paper's ~2 mm
-                 corrections); damping 30 N s/m (about 0.6 of critical for the 0.45 kg
-                 moving part: "the damping is strong", paper 2.3.1); travel -0.0025 0.0025 m (the paper:
-                 ~2 mm errors corrected passively, failures beyond 3 mm).
-                 Stiff limit stops (solreflimit = 2 timestep). -->
-            <body name="wrist_x_plate" pos="0 0 0">
-              <!-- intermediate plate, 0.1 kg (assumption) -->
-              <inertial pos="0 0 -0.03" mass="0.1" diaginertia="5e-5 5e-5 1e-4"/>
-              <joint name="wrist_x" type="slide" axis="1 0 0" limited="true" range="-0.0025 0.0025"
-                     stiffness="2000" damping="30" solreflimit="0.0005 1"/>
-              <geom type="box" size="0.035 0.035 0.005" pos="0 0 -0.03"/>
-              <body name="gripper" pos="0 0 0">
-                <!-- gripper (pneumatic parallel gripper class): 0.35 kg (assumption) -->
-                <inertial pos="0 0 -0.07" mass="0.35" diaginertia="4e-4 4e-4 2e-4"/>
-                <joint name="wrist_y" type="slide" axis="0 1 0" limited="true" range="-0.0025 0.0025"
-                       stiffness="2000" damping="30" solreflimit="0.0005 1"/>
-                <geom type="box" size="0.03 0.03 0.03" pos="0 0 -0.07"/>
-                <!-- the jaws of the parallel gripper, closed on the filter's body: they
-                     collide (they are what meets the manifold's front face at the end).
-                     16 mm along the filter, 36 mm across it (20 mm filter + two 8 mm
-                     fingers), 24 mm high (assumption: the gripper class of phase 1). -->
-                <geom name="jaws" class="filter" type="box" size="0.008 0.018 0.012" pos="0 0 -0.12"/>
-                <!-- the filter, rigid in the jaws; body frame = the grasp point on its axis
-                     = TCP; its axis is the body's x axis (the tool's x: axis_angle = 0) -->
-                <body name="filter" pos="0 0 -0.12">
-                  <site name="tcp" pos="0 0 0" size="0.002" rgba="1 0 0 1"/>
-                  <!-- body: diameter 20 mm, from 0.03 m behind the grasp to 0.09 m ahead,
-                       rounded tip (its extremity 0.10 m ahead of the grasp). Assumption:
-                       the paper's filter is "long" with no dimension given; 0.13 m overall
-                       is of a washing machine's drain-pump filter. -->
-                  <geom name="filter_body" class="filter" type="capsule" size="0.01"
-                        fromto="-0.03 0 0 0.09 0 0"/>
-                  <!-- its front part (a handle collar behind the jaws; visual, never reaches
-                       the manifold) -->
-                  <geom type="cylinder" size="0.022 0.005" pos="-0.045 0 0" euler="0 1.5708 0"
-                        rgba="0.2 0.4 0.9 1"/>
-                </body>
-              </body>
-            </body>
-          </body>
-        </body>
-      </body>
-    </body>
+    <include file="../scara_arm.xml"/>
 
     <!-- ============================== the table ============================== -->
     <!-- The table plate on the 6-axis F/T sensor, as phase 1: the body frame is the sensor
@@ -207,22 +130,7 @@
     </body>
   </worldbody>
 
-  <!-- joint servos: force = kp (ctrl - q) - kv qd; CellSim folds the feed-forward velocity
-       into ctrl = q* + (kv/kp) qd*. Gains stiff like a real SCARA servo (assumption: 20-40 Hz
-       closed-loop bandwidth with the armature above; at the TCP ~5e5 N/m laterally,
-       2e5 N/m along z: 100 N along the insertion axis sags 0.5 mm). Force ranges of the
-       class (assumption): J3 thrust 500 N (its weight is held by CellSim's constant
-       compensation, the servo's integral term). -->
-  <actuator>
-    <general name="a_q1" joint="q1" gainprm="1.5e5" biastype="affine" biasprm="0 -1.5e5 -1500"
-             forcelimited="true" forcerange="-400 400"/>
-    <general name="a_q2" joint="q2" gainprm="8e4" biastype="affine" biasprm="0 -8e4 -500"
-             forcelimited="true" forcerange="-200 200"/>
-    <general name="a_q3" joint="q3" gainprm="2e5" biastype="affine" biasprm="0 -2e5 -3000"
-             forcelimited="true" forcerange="-500 500"/>
-    <general name="a_q4" joint="q4" gainprm="300" biastype="affine" biasprm="0 -300 -3.5"
-             forcelimited="true" forcerange="-30 30"/>
-  </actuator>
+  <include file="../scara_actuators.xml"/>
 
   <sensor>
     <!-- the table's 6-axis sensor: force and torque of the world on the table subtree at

@@ -4,10 +4,11 @@
   vertically into the manifold: first its key (tab) into a prismatic slide, then, 12 mm
   later, its cylinder (spigot) into a cylindrical seat with an O-ring; two insertions, not
   synchronous. The controller is Phase 1's active compliance (all three axes force
-  controlled). phase3_dust.xml is the same scene with plastic dust in the slide (the paper's one failure).
+  controlled). phase3_dust/scene.xml is the same scene with plastic dust in the slide (the paper's one failure).
 
-  Frames and units: SI. World = robot base frame, as phase1.xml. The arm, wrist and servos
-  are phase1.xml's, copied verbatim (same names, same parameters; tool_length = 0.12). The
+  Frames and units: SI. World = robot base frame, as phase1/scene.xml. The arm, wrist and servos
+  are ../scara_arm.xml and ../scara_actuators.xml, as in every scene (tool_length = 0.12);
+  the tool in the gripper is tool.xml beside this file. The
   TCP (site "tcp") is the bottom of the motor's spigot, on the motor's (and the gripper's) axis.
 
   Geometry (base frame): the seat's axis is the vertical line x = 0.55, y = 0 (the insertion
@@ -52,7 +53,7 @@
 <mujoco model="cell_phase3">
   <compiler angle="radian" inertiafromgeom="auto"/>
 
-  <!-- phase1.xml's integration settings (same arm, same servos, 4 steps per 1 ms tick) -->
+  <!-- phase1/scene.xml's integration settings (same arm, same servos, 4 steps per 1 ms tick) -->
   <option timestep="0.00025" gravity="0 0 -9.81" integrator="Euler" cone="pyramidal"
           iterations="100" tolerance="1e-10"/>
 
@@ -95,94 +96,7 @@
     <!-- SCARA pedestal (visual): the arm is mounted on a column next to the table -->
     <geom name="pedestal" type="cylinder" size="0.1 0.65" pos="0 0 -0.1"/>
 
-    <!-- ============================== the SCARA ============================== -->
-    <!-- Datasheet-class 800 mm-reach SCARA (Epson LS20-804 class; limits and speeds are of that
-         class, not verified against one sheet): J1 +-132 deg, J2 +-149 deg, J3 420 mm stroke,
-         J4 +-360 deg; max speeds J1 7.3 rad/s, J2 11.5 rad/s, J3 1.1 m/s, J4 41.9 rad/s (the
-         speed limits are the controller's business: cell::ScaraGeometry::qd_max).
-         Armature = motor rotor inertia reflected through the gearbox / ball screw
-         (assumption: 1e-4 kg m^2 rotor, ratios 1:80, 1:50, 20 mm lead, 1:30). -->
-    <body name="link1" pos="0 0 0">
-      <!-- link 1: cast arm, 12 kg, centre of mass mid-link (assumption) -->
-      <inertial pos="0.2 0 0.55" mass="12" diaginertia="0.05 0.25 0.25"/>
-      <joint name="q1" type="hinge" axis="0 0 1" limited="true" range="-2.30 2.30"
-             armature="0.64" damping="0"/>
-      <geom type="capsule" fromto="0 0 0.55 0.45 0 0.55" size="0.06"/>
-      <body name="link2" pos="0.45 0 0">
-        <!-- link 2 with the J3/J4 motors at its end: 8 kg (assumption) -->
-        <inertial pos="0.2 0 0.6" mass="8" diaginertia="0.03 0.12 0.12"/>
-        <joint name="q2" type="hinge" axis="0 0 1" limited="true" range="-2.60 2.60"
-               armature="0.25" damping="0"/>
-        <geom type="capsule" fromto="0 0 0.6 0.35 0 0.6" size="0.05"/>
-        <!-- the quill (ball-screw spline): body frame = flange, qpos(q3) = flange height -->
-        <body name="quill" pos="0.35 0 0">
-          <!-- spline shaft, 0.6 m, 2 kg (assumption) -->
-          <inertial pos="0 0 0.3" mass="2" diaginertia="0.06 0.06 0.0002"/>
-          <joint name="q3" type="slide" axis="0 0 1" limited="true" range="0 0.42"
-                 armature="10" damping="0"/>
-          <geom type="cylinder" fromto="0 0 0 0 0 0.6" size="0.0125"/>
-          <body name="flange" pos="0 0 0">
-            <!-- flange and the fixed plate of the wrist: 0.3 kg (assumption) -->
-            <inertial pos="0 0 -0.01" mass="0.3" diaginertia="3e-4 3e-4 5e-4"/>
-            <joint name="q4" type="hinge" axis="0 0 1" limited="true" range="-6.28 6.28"
-                   armature="0.009" damping="0"/>
-            <geom type="cylinder" fromto="0 0 0 0 0 -0.02" size="0.04"/>
-            <!-- passive compliant wrist (the paper's parallel wrist used passively): two
-                 horizontal slides in the tool frame with springs and dampers.
-                 stiffness 2000 N/m: 5 N at full travel (assumption: soft enough that
-                 the chamfer's lateral force centres the plug, see the paper's ~2 mm
-                 corrections); damping 30 N s/m (about 0.6 of critical for the 0.45 kg
-                 moving part: "the damping is strong", paper 2.3.1); travel -0.0025 0.0025 m (the paper:
-                 ~2 mm errors corrected passively, failures beyond 3 mm).
-                 Stiff limit stops (solreflimit = 2 timestep). -->
-            <body name="wrist_x_plate" pos="0 0 0">
-              <!-- intermediate plate, 0.1 kg (assumption) -->
-              <inertial pos="0 0 -0.03" mass="0.1" diaginertia="5e-5 5e-5 1e-4"/>
-              <joint name="wrist_x" type="slide" axis="1 0 0" limited="true" range="-0.0025 0.0025"
-                     stiffness="2000" damping="30" solreflimit="0.0005 1"/>
-              <geom type="box" size="0.035 0.035 0.005" pos="0 0 -0.03"/>
-              <body name="gripper" pos="0 0 0">
-                <!-- gripper (pneumatic parallel gripper class): 0.35 kg (assumption) -->
-                <inertial pos="0 0 -0.07" mass="0.35" diaginertia="4e-4 4e-4 2e-4"/>
-                <joint name="wrist_y" type="slide" axis="0 1 0" limited="true" range="-0.0025 0.0025"
-                       stiffness="2000" damping="30" solreflimit="0.0005 1"/>
-                <geom type="box" size="0.03 0.03 0.03" pos="0 0 -0.07"/>
-                <!-- the fingers (visual) close along y on the motor's housing, 70 mm above the TCP -->
-                <geom type="box" size="0.01 0.004 0.012" pos="0 0.029 -0.06"/>
-                <geom type="box" size="0.01 0.004 0.012" pos="0 -0.029 -0.06"/>
-                <!-- the grasp pivot (see the header): about y, at the fingers -->
-                <body name="motor_grasp" pos="0 0 -0.05">
-                  <joint name="grasp_pivot" type="hinge" axis="0 1 0" stiffness="30" damping="0.1"
-                         limited="true" range="-0.2 0.2"/>
-                  <!-- the motor; body frame = the spigot's end on its axis = TCP. 0.45 kg,
-                       centre of mass 40 mm above the TCP in the housing (assumption) -->
-                  <body name="motor" pos="0 0 -0.07">
-                    <inertial pos="0 0 0.04" mass="0.45" diaginertia="3e-4 3e-4 1.5e-4"/>
-                    <site name="tcp" pos="0 0 0" size="0.002" rgba="1 0 0 1"/>
-                    <geom name="spigot0" class="motor" type="capsule" size="0.002" fromto="0.01 0 0.002 0.01 0 0.025"/>
-                    <geom name="spigot1" class="motor" type="capsule" size="0.002" fromto="0.00866025 0.005 0.002 0.00866025 0.005 0.025"/>
-                    <geom name="spigot2" class="motor" type="capsule" size="0.002" fromto="0.005 0.00866025 0.002 0.005 0.00866025 0.025"/>
-                    <geom name="spigot3" class="motor" type="capsule" size="0.002" fromto="0 0.01 0.002 0 0.01 0.025"/>
-                    <geom name="spigot4" class="motor" type="capsule" size="0.002" fromto="-0.005 0.00866025 0.002 -0.005 0.00866025 0.025"/>
-                    <geom name="spigot5" class="motor" type="capsule" size="0.002" fromto="-0.00866025 0.005 0.002 -0.00866025 0.005 0.025"/>
-                    <geom name="spigot6" class="motor" type="capsule" size="0.002" fromto="-0.01 0 0.002 -0.01 0 0.025"/>
-                    <geom name="spigot7" class="motor" type="capsule" size="0.002" fromto="-0.00866025 -0.005 0.002 -0.00866025 -0.005 0.025"/>
-                    <geom name="spigot8" class="motor" type="capsule" size="0.002" fromto="-0.005 -0.00866025 0.002 -0.005 -0.00866025 0.025"/>
-                    <geom name="spigot9" class="motor" type="capsule" size="0.002" fromto="0 -0.01 0.002 0 -0.01 0.025"/>
-                    <geom name="spigot10" class="motor" type="capsule" size="0.002" fromto="0.005 -0.00866025 0.002 0.005 -0.00866025 0.025"/>
-                    <geom name="spigot11" class="motor" type="capsule" size="0.002" fromto="0.00866025 -0.005 0.002 0.00866025 -0.005 0.025"/>
-                    <geom name="housing" type="cylinder" size="0.025 0.0225" pos="0 0 0.0475" rgba="0.3 0.3 0.35 1"/>
-                    <geom name="tab_a" class="motor" type="capsule" size="0.002" fromto="0.035 0.004 -0.010 0.035 0.004 0.02"/>
-                    <geom name="tab_b" class="motor" type="capsule" size="0.002" fromto="0.035 -0.004 -0.010 0.035 -0.004 0.02"/>
-                    <geom name="tab_root" type="box" size="0.006 0.006 0.004" pos="0.030 0 0.024" rgba="0.2 0.4 0.9 1"/>
-                  </body>
-                </body>
-              </body>
-            </body>
-          </body>
-        </body>
-      </body>
-    </body>
+    <include file="../scara_arm.xml"/>
 
     <!-- ============================== the table ============================== -->
     <!-- The table plate on the 6-axis F/T sensor, as phase 1: body frame = sensor origin
@@ -260,22 +174,7 @@
     </body>
   </worldbody>
 
-  <!-- joint servos: force = kp (ctrl - q) - kv qd; CellSim folds the feed-forward velocity
-       into ctrl = q* + (kv/kp) qd*. Gains stiff like a real SCARA servo (assumption: 20-40 Hz
-       closed-loop bandwidth with the armature above; at the TCP ~5e5 N/m laterally,
-       2e5 N/m along z: 100 N along the insertion axis sags 0.5 mm). Force ranges of the
-       class (assumption): J3 thrust 500 N (its weight is held by CellSim's constant
-       compensation, the servo's integral term). -->
-  <actuator>
-    <general name="a_q1" joint="q1" gainprm="1.5e5" biastype="affine" biasprm="0 -1.5e5 -1500"
-             forcelimited="true" forcerange="-400 400"/>
-    <general name="a_q2" joint="q2" gainprm="8e4" biastype="affine" biasprm="0 -8e4 -500"
-             forcelimited="true" forcerange="-200 200"/>
-    <general name="a_q3" joint="q3" gainprm="2e5" biastype="affine" biasprm="0 -2e5 -3000"
-             forcelimited="true" forcerange="-500 500"/>
-    <general name="a_q4" joint="q4" gainprm="300" biastype="affine" biasprm="0 -300 -3.5"
-             forcelimited="true" forcerange="-30 30"/>
-  </actuator>
+  <include file="../scara_actuators.xml"/>
 
   <sensor>
     <!-- the table's 6-axis sensor: force and torque of the world on the table subtree at
