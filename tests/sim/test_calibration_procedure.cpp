@@ -41,17 +41,16 @@ std::string read(const std::string& path) {
   return s.str();
 }
 
-// a copy of the deploy directory's config (with its base) and scene in a private temporary directory
+// a copy of the deploy directory's config (with its base) and scenes in a private temporary directory
 struct TempDeploy {
   fs::path dir;
   std::string config;
   TempDeploy() {
     dir = fs::temp_directory_path() / ("calproc_" + std::to_string(getpid()) + "_" + std::to_string(counter()++));
     fs::create_directories(dir / "config");
-    fs::create_directories(dir / "scenes");
     fs::copy_file(config_path(), dir / "config" / "cell-sim-ruler.yaml");
     fs::copy_file(std::string(CELL_CONFIG_DIR) + "/cell-sim.yaml", dir / "config" / "cell-sim.yaml");
-    fs::copy_file(std::string(CELL_CONFIG_DIR) + "/../scenes/ruler/scene.xml", dir / "scenes" / "ruler.xml");
+    fs::copy(std::string(CELL_CONFIG_DIR) + "/../scenes", dir / "scenes", fs::copy_options::recursive);
     config = (dir / "config" / "cell-sim-ruler.yaml").string();
   }
   ~TempDeploy() {
