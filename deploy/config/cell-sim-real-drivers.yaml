@@ -11,6 +11,7 @@ sim:
   bcap:
     address: 127.0.0.1
     port: 5007                       # RC8's b-CAP port
+    transport: tcp                   # tcp or udp (as motion.bcap.transport)
     cycle: 0.008                     # [s] the slave mode's cycle, as an RC8's
     watchdog: 0.2                    # [s] no slvMove for this long in slave mode: left, arm held
   netft:
@@ -33,6 +34,7 @@ motion:
   bcap:
     address: 127.0.0.1
     port: 5007
+    transport: tcp                   # tcp, or udp: datagrams, set-up requests retried (udp_retries)
     cycle: 0.008                     # [s] the controller's
     # a simulated cell's deadlines are loose (see cell-sim.yaml's motion section: a loaded
     # shared VM stalls every process for tens of ms, 108 ms seen); on a real controller a few

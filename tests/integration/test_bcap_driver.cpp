@@ -11,6 +11,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <functional>
@@ -33,19 +34,21 @@ namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
 
-/// What the fake does with the n-th slvMove (from 1).
-enum class Fault { none, hresult, wrong_serial, malformed, silent, drop };
+/// What the fake does with the n-th slvMove (from 1). late_reply: first a reply with the
+/// previous serial (a late datagram), then the right one.
+enum class Fault { none, hresult, wrong_serial, malformed, silent, drop, late_reply };
 
-/// A DENSO controller on 127.0.0.1 that answers the subset the driver uses, as scripted.
+/// A DENSO controller on 127.0.0.1 that answers the subset the driver uses, as scripted,
+/// over TCP or UDP.
 class FakeController {
  public:
-  FakeController() {
-    listen_fd_ = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  explicit FakeController(Transport transport = Transport::tcp) : udp_(transport == Transport::udp) {
+    listen_fd_ = socket(AF_INET, (udp_ ? SOCK_DGRAM : SOCK_STREAM) | SOCK_CLOEXEC, 0);
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     EXPECT_EQ(bind(listen_fd_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-    EXPECT_EQ(listen(listen_fd_, 1), 0);
+    if (!udp_) EXPECT_EQ(listen(listen_fd_, 1), 0);
     socklen_t len = sizeof a;
     getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&a), &len);
     port_ = ntohs(a.sin_port);
@@ -64,6 +67,7 @@ class FakeController {
   std::vector<double> arm_length{450.0, 350.0};       ///< [mm]
   std::vector<double> low{-132.0, -149.0, 0.0, -360.0}, high{132.0, 149.0, 420.0, 360.0};  // J-type
   std::vector<double> joints{10.0, 20.0, 100.0, 30.0};  ///< CurJnt, and the measured joints before any slvMove
+  std::vector<int> lost;  ///< UDP: the requests (counted from 1, every datagram) left unanswered, as lost
 
   /// Every request's function id, and the command of a Robot_Execute ("64 slvMove").
   std::vector<std::string> log() {
@@ -81,8 +85,41 @@ class FakeController {
     return closed_;
   }
 
+  /// The reserved field of every request received, in order (UDP: a retry's names the first try).
+  std::vector<uint16_t> reserved() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return reserved_;
+  }
+
  private:
+  void serve_udp() {
+    fd_ = listen_fd_;
+    Packet request;
+    std::string error;
+    int count = 0;
+    while (!done_) {
+      pollfd c{fd_, POLLIN, 0};
+      if (poll(&c, 1, 20) <= 0) continue;
+      uint8_t datagram[65536];
+      socklen_t len = sizeof peer_;
+      const ssize_t n = recvfrom(fd_, datagram, sizeof datagram, 0, reinterpret_cast<sockaddr*>(&peer_), &len);
+      if (n <= 0 || !decode(datagram, static_cast<std::size_t>(n), request, error)) continue;
+      ++count;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        reserved_.push_back(request.reserved);
+      }
+      if (std::find(lost.begin(), lost.end(), count) != lost.end()) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        log_.push_back("lost");
+        continue;
+      }
+      answer(request);
+    }
+  }
+
   void serve() {
+    if (udp_) return serve_udp();
     pollfd p{listen_fd_, POLLIN, 0};
     while (!done_ && poll(&p, 1, 20) <= 0) {
     }
@@ -109,6 +146,10 @@ class FakeController {
     ::close(fd_);
   }
 
+  void send_bytes(const uint8_t* data, std::size_t size) {
+    if (udp_) sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_);
+    else send(fd_, data, size, MSG_NOSIGNAL);
+  }
   void reply(uint16_t serial, int32_t hr, std::vector<Variant> args) {
     Packet p;
     p.serial = serial;
@@ -116,7 +157,7 @@ class FakeController {
     p.args = std::move(args);
     std::vector<uint8_t> out;
     encode(p, out);
-    send(fd_, out.data(), out.size(), MSG_NOSIGNAL);
+    send_bytes(out.data(), out.size());
   }
 
   // false: the connection is to be dropped
@@ -170,9 +211,12 @@ class FakeController {
         case Fault::wrong_serial: reply(static_cast<uint16_t>(r.serial + 7), kOk, {Variant::r8_array(joints)}); return true;
         case Fault::malformed: {
           const uint8_t junk[] = {0x01, 0x10, 0x00, 0x00, 0x00, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x07};
-          send(fd_, junk, sizeof junk, MSG_NOSIGNAL);
+          send_bytes(junk, sizeof junk);
           return true;
         }
+        case Fault::late_reply:
+          reply(static_cast<uint16_t>(r.serial - 1), kOk, {Variant::r8_array({0.0, 0.0, 0.0, 0.0})});
+          break;
         case Fault::silent: return true;
         case Fault::drop: return false;
         case Fault::none: break;
@@ -183,7 +227,10 @@ class FakeController {
     return true;
   }
 
+  const bool udp_;
   int listen_fd_ = -1, fd_ = -1;
+  sockaddr_in peer_{};
+  std::vector<uint16_t> reserved_;
   uint16_t port_ = 0;
   std::thread thread_;
   std::atomic<bool> done_{false}, closed_{false};
@@ -200,10 +247,11 @@ ScaraGeometry geometry() {
   return g;
 }
 
-Config config_for(const FakeController& fake) {
+Config config_for(const FakeController& fake, Transport transport = Transport::tcp) {
   Config c;
   c.address = "127.0.0.1";
   c.port = fake.port();
+  c.transport = transport;
   c.cycle = 0.008;
   c.reply_margin = 0.05;  // loose: a loaded test machine must not make a timeout of a late reply
   c.setup_timeout = 2.0;
@@ -337,7 +385,7 @@ class BcapDriverError : public ::testing::TestWithParam<ErrorCase> {};
 
 std::string error_case_name(const ::testing::TestParamInfo<ErrorCase>& p) {
   static const char* const kNames[] = {"None", "FailedHresult", "WrongSerial", "MalformedReply", "NoReply",
-                                       "DroppedConnection"};
+                                       "DroppedConnection", "LateReply"};
   return kNames[static_cast<int>(p.param.fault)];
 }
 
@@ -404,6 +452,101 @@ INSTANTIATE_TEST_SUITE_P(
                       ErrorCase{Fault::drop, "closed the connection", false}),
     error_case_name);
 
+// Over UDP (motion.bcap.transport: udp): a lost datagram of the set-up is sent again with
+// the first try's serial in the reserved field, a late reply of an earlier serial is dropped,
+// the arm streams and is given back as over TCP.
+TEST(BcapDriverUdp, SetsUpThroughLostDatagramsIgnoresALateReplyAndGivesTheArmBack) {
+  FakeController fake(Transport::udp);
+  fake.lost = {1, 13};  // the first Controller_Connect and the first CurJnt
+  fake.fault = Fault::late_reply;
+  fake.fault_at = 5;
+  {
+    Arm arm(config_for(fake, Transport::udp));
+    EXPECT_NE(arm.description().find("over UDP"), std::string::npos) << arm.description();
+    ArmState s;
+    ASSERT_TRUE(wait_until([&] { return arm.read_state(s); }, 2000ms));
+    const Joints target(10.5 / kDeg, 20.0 / kDeg, 0.1005, 30.0 / kDeg);
+    EXPECT_TRUE(arm.write_setpoint(target, Joints::Zero()));
+    ASSERT_TRUE(wait_until([&] { return arm.read_state(s) && std::abs(s.q(0) - target(0)) < 1e-12; }, 2000ms));
+    ASSERT_TRUE(wait_until([&] { return fake.slv_moves().size() >= 8; }, 2000ms));
+    std::string reason;
+    EXPECT_FALSE(arm.failed(reason)) << "a late reply of an earlier serial failed the driver: " << reason;
+    for (int i = 0; i < 20; ++i) {
+      if (arm.read_state(s)) EXPECT_GT(s.q(2), 0.05) << "the late reply's zeros were taken as the arm's joints";
+      std::this_thread::sleep_for(2ms);
+    }
+  }
+  const std::vector<std::string> log = fake.log();
+  const std::vector<std::string> setup(log.begin(), log.begin() + std::min<std::size_t>(log.size(), 18));
+  const std::vector<std::string> expected_setup = {"lost", "3",   "7",   "62",        "101",        "111",
+                                                   "62",   "101", "111", "62",        "101",        "111",
+                                                   "lost", "64 CurJnt", "64 TakeArm", "64 Motor 1", "64 slvChangeMode 2",
+                                                   "64 slvMove"};
+  EXPECT_EQ(setup, expected_setup);
+  const std::vector<uint16_t> reserved = fake.reserved();
+  ASSERT_GE(reserved.size(), 14u);
+  EXPECT_EQ(reserved[0], 0u);
+  EXPECT_EQ(reserved[1], 1u) << "the retry of Controller_Connect names the first try's serial";
+  EXPECT_EQ(reserved[13], 13u) << "the retry of CurJnt names its first try's serial";
+  ASSERT_GE(log.size(), 5u);
+  const std::vector<std::string> teardown(log.end() - 5, log.end());
+  const std::vector<std::string> expected_teardown = {"64 slvChangeMode 0", "64 Motor 0", "64 GiveArm", "84", "4"};
+  EXPECT_EQ(teardown, expected_teardown);
+}
+
+// A cyclic slvMove is never sent again: its reply lost is the driver failed, the robot stopped.
+TEST(BcapDriverUdp, ALostSlvMoveReplyFailsTheDriverWithoutASecondTry) {
+  FakeController fake(Transport::udp);
+  fake.fault = Fault::silent;
+  fake.fault_at = 6;
+  Config c = config_for(fake, Transport::udp);
+  c.reply_margin = 0.1;
+  Arm arm(c);
+  std::string reason;
+  ASSERT_TRUE(wait_until([&] { return arm.failed(reason); }, 3000ms)) << "the driver did not report the lost reply";
+  EXPECT_NE(reason.find("no reply from 127.0.0.1:" + std::to_string(fake.port()) + " within 108.0 ms (1 try)"),
+            std::string::npos)
+      << reason;
+  EXPECT_NE(reason.find("robot stopped"), std::string::npos) << reason;
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(fake.slv_moves().size(), 6u) << "the slvMove was sent again, or another after the error";
+}
+
+TEST(BcapDriverUdp, AMalformedDatagramFailsTheDriver) {
+  FakeController fake(Transport::udp);
+  fake.fault = Fault::malformed;
+  fake.fault_at = 6;
+  Arm arm(config_for(fake, Transport::udp));
+  std::string reason;
+  ASSERT_TRUE(wait_until([&] { return arm.failed(reason); }, 3000ms));
+  EXPECT_NE(reason.find("malformed reply from 127.0.0.1"), std::string::npos) << reason;
+}
+
+TEST(BcapDriverUdp, NothingListeningOnThePortIsAnErrorNamingItAfterTheSetUpTimeout) {
+  uint16_t port = 0;
+  {
+    FakeController gone(Transport::udp);
+    port = gone.port();
+  }
+  Config c;
+  c.address = "127.0.0.1";
+  c.port = port;
+  c.transport = Transport::udp;
+  c.setup_timeout = 0.5;
+  c.robot_geometry = geometry();
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    Arm arm(c);
+    FAIL() << "connected to nothing";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("Controller_Connect"), std::string::npos) << what;
+    EXPECT_NE(what.find("127.0.0.1:" + std::to_string(port)), std::string::npos) << what;
+    EXPECT_NE(what.find("nothing listens on that UDP port"), std::string::npos) << what;
+  }
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 350ms) << "a controller still starting was not waited for";
+}
+
 TEST(BcapDriverConfig, NamesTheFileTheFieldAndWhatIsAllowed) {
   const auto error_of = [](const std::string& bcap) {
     try {
@@ -425,4 +568,10 @@ TEST(BcapDriverConfig, NamesTheFileTheFieldAndWhatIsAllowed) {
   const std::string typo = error_of("    address: 192.168.0.1\n    cylce: 0.008\n");
   EXPECT_NE(typo.find("cylce"), std::string::npos) << typo;
   EXPECT_EQ(error_of("    address: 192.168.0.1\n    port: 5007\n    cycle: 0.008\n"), "no error");
+  const std::string transport = error_of("    address: 192.168.0.1\n    transport: tcp6\n");
+  EXPECT_NE(transport.find("motion.bcap.transport"), std::string::npos) << transport;
+  EXPECT_NE(transport.find("udp"), std::string::npos) << "the allowed values listed: " << transport;
+  EXPECT_NE(error_of("    address: 192.168.0.1\n    transport: udp\n    udp_retries: 9\n").find("udp_retries"),
+            std::string::npos);
+  EXPECT_EQ(error_of("    address: 192.168.0.1\n    transport: udp\n    udp_retries: 7\n"), "no error");
 }

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "cell/core/periodic.hpp"
+#include "cell/drivers/bcap.hpp"
 #include "cell/drivers/bcap_codec.hpp"
 #include "cell/drivers/netft.hpp"
 #include "cell/sim/device_emulators.hpp"
@@ -211,4 +212,47 @@ TEST(NetFtEmulator, StreamsRecordsAndServesItsCalibrationToTheNetFtDriver) {
   EXPECT_LE(emulator.records(), records + 1) << "records sent after the stop request";
   done = true;
   ticks.join();
+}
+
+// sim.bcap.transport: udp with motion.bcap.transport: udp: the real driver sets up, streams
+// and gives the arm back over datagrams; a driver started after it (another port, so another
+// sender) gets a session of its own.
+TEST(BcapControllerEmulator, TheRealDriverRunsAgainstItOverUdp) {
+  sim::BcapControllerConfig config;
+  config.port = 0;
+  config.udp = true;
+  sim::BcapController controller(config, sim::Vec4(0.1, 0.2, 0.1, 0.3));
+  Ticks ticks(controller);
+  bcap::Config c;
+  c.address = "127.0.0.1";
+  c.port = controller.port();
+  c.transport = bcap::Transport::udp;
+  c.reply_margin = 0.05;
+  c.robot_geometry = config.arm;
+  for (int run = 0; run < 2; ++run) {
+    SCOPED_TRACE(run);
+    bcap::Arm arm(c);
+    EXPECT_NE(arm.description().find("over UDP"), std::string::npos);
+    ArmState s;
+    const auto until = std::chrono::steady_clock::now() + 2s;
+    while (!arm.read_state(s) && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(1ms);
+    ASSERT_NEAR(s.q(2), 0.1, 1e-9) << "the first state is where the arm is";
+    const Joints target = s.q + Joints(0.01, 0.0, 0.002, 0.0);
+    ASSERT_TRUE(arm.write_setpoint(target, Joints::Zero()));
+    bool there = false;
+    while (!there && std::chrono::steady_clock::now() < until + 1s) {
+      if (arm.read_state(s)) there = (s.q - target).norm() < 1e-9;
+      std::this_thread::sleep_for(1ms);
+    }
+    EXPECT_TRUE(there) << "the arm did not follow the set-point: at " << s.q.transpose();
+    std::string reason;
+    EXPECT_FALSE(arm.failed(reason)) << reason;
+    // paced by the emulated controller's 8 ms cycle: about 12 exchanges in 100 ms
+    const uint64_t cycles = arm.cycles();
+    ASSERT_TRUE(arm.write_setpoint(Joints(0.1, 0.2, 0.1, 0.3), Joints::Zero()));  // back, for the next run
+    std::this_thread::sleep_for(100ms);
+    EXPECT_GE(arm.cycles() - cycles, 4u);
+    EXPECT_LE(arm.cycles() - cycles, 16u) << "faster than the controller's cycle";
+  }
+  EXPECT_EQ(controller.refused(), 0u);
 }

@@ -52,7 +52,7 @@ std::string read_file(const std::string& path) {
 /// A configuration in the test's directory: `base` through the real drivers, on ports of
 /// its own. cell-sim-real-drivers.yaml's settings (one copy of them) on top of `base`, as
 /// scripts/demo.py --drivers real does, then the ports.
-std::string real_drivers_config(const std::string& base) {
+std::string real_drivers_config(const std::string& base, const std::string& bcap_transport = "tcp") {
   const std::string dir = test::test_log_dir();
   std::filesystem::create_directories(dir);
   const std::string real = std::string(CELL_CONFIG_DIR) + "/cell-sim-real-drivers.yaml";
@@ -65,25 +65,28 @@ std::string real_drivers_config(const std::string& base) {
     for (std::string line; std::getline(in, line);)
       if (line.rfind("base:", 0) != 0) out << line << "\n";
   }
-  const uint16_t bcap = free_port(SOCK_STREAM), netft = free_port(SOCK_DGRAM), calibration = free_port(SOCK_STREAM);
+  const bool udp = bcap_transport == "udp";
+  const uint16_t bcap = free_port(udp ? SOCK_DGRAM : SOCK_STREAM), netft = free_port(SOCK_DGRAM), calibration = free_port(SOCK_STREAM);
   const std::string path = dir + "/cell.yaml";
   std::ofstream(path) << "base: " << with_real << "\n"
-                      << "sim:\n  bcap:\n    port: " << bcap << "\n  netft:\n    port: " << netft
+                      << "sim:\n  bcap:\n    port: " << bcap << "\n    transport: " << bcap_transport
+                      << "\n  netft:\n    port: " << netft
                       << "\n    calibration_port: " << calibration << "\n"
                       << "sensor:\n  netft:\n    port: " << netft << "\n    calibration_port: " << calibration << "\n"
-                      << "motion:\n  bcap:\n    port: " << bcap << "\n";
+                      << "motion:\n  bcap:\n    port: " << bcap << "\n    transport: " << bcap_transport << "\n";
   return path;
 }
 
 class RealDrivers : public ::testing::Test {
  protected:
-  void start(const std::string& config) {
+  void start(const std::string& config, const std::string& bcap_over = "TCP") {
     procs_ = std::make_unique<test::CellProcesses>(CELL_SERVICES_DIR, config, test::test_log_dir());
     procs_->start_all(kServices);
     client_ = std::make_unique<test::CellClient>(procs_->domain());
     ASSERT_TRUE(client_->wait_ready(40s)) << "cell not ready:" << client_->not_ready();
     // the drivers that ran, as the services say at start-up
-    EXPECT_NE(read_file(procs_->log_of("cell-motion")).find("driver bcap (DENSO b-CAP over TCP"), std::string::npos);
+    EXPECT_NE(read_file(procs_->log_of("cell-motion")).find("driver bcap (DENSO b-CAP over " + bcap_over),
+              std::string::npos);
     const std::string sensor_log = read_file(procs_->log_of("cell-sensor"));
     EXPECT_NE(sensor_log.find("driver netft (ATI RDT over UDP"), std::string::npos) << sensor_log;
     EXPECT_NE(sensor_log.find("counts/(N*m) read from the sensor"), std::string::npos) << sensor_log;
@@ -131,6 +134,15 @@ TEST_F(RealDrivers, GuardedMoveJamsFrom4mmAndStopsTheRobotAsThroughTheSimulatedD
 
 TEST_F(RealDrivers, ActiveComplianceInsertsThePlugFrom3mmAsThroughTheSimulatedDrivers) {
   start(phase1());
+  const msg::TaskStatus st = insert("active-compliance", 0.003);
+  ASSERT_EQ(st.state(), msg::TASK_SUCCEEDED) << st.reason().to_string();
+  EXPECT_NEAR(st.final_pose()[2], kSeatZ, 0.0015);
+  EXPECT_NEAR(st.final_pose()[0], kPinsX, 0.0015);
+}
+
+// motion.bcap.transport: udp (and cell-sim's controller on UDP): the same insertion
+TEST_F(RealDrivers, ActiveComplianceInsertsThePlugFrom3mmWithTheArmOverUdp) {
+  start(real_drivers_config(std::string(CELL_CONFIG_DIR) + "/cell-sim-real-drivers.yaml", "udp"), "UDP");
   const msg::TaskStatus st = insert("active-compliance", 0.003);
   ASSERT_EQ(st.state(), msg::TASK_SUCCEEDED) << st.reason().to_string();
   EXPECT_NEAR(st.final_pose()[2], kSeatZ, 0.0015);

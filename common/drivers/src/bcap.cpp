@@ -46,6 +46,8 @@ Config config_from_config(const ConfigNode& motion_section, const ScaraGeometry&
     s.fail("address", "expected the controller's IPv4 address, such as 192.168.0.1 (a name would need a lookup at "
                       "start-up), got '" + c.address + "'");
   c.port = static_cast<uint16_t>(s.integer_or("port", kDefaultPort, 1, 65535));
+  c.transport = s.text_or("transport", "tcp", {"tcp", "udp"}) == "udp" ? Transport::udp : Transport::tcp;
+  c.udp_retries = static_cast<int>(s.integer_or("udp_retries", 3, 1, 7));
   c.provider = s.text_or("provider", c.provider);
   c.robot = s.text_or("robot", c.robot);
   c.cycle = s.number_or("cycle", 0.008, 0.001, 0.1);
@@ -86,9 +88,12 @@ Arm::Arm(const Config& config)
   // still starting up is waited for, an unplugged one does not hang the service
   const int64_t deadline = monotonic_ns() + static_cast<int64_t>(config_.setup_timeout * 1e9);
   std::string why;
+  const bool udp = config_.transport == Transport::udp;
   for (;;) {
-    fd_ = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
-    if (fd_ < 0) throw std::runtime_error("bcap: cannot open a TCP socket: " + std::string(std::strerror(errno)));
+    fd_ = socket(AF_INET, (udp ? SOCK_DGRAM : SOCK_STREAM) | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+    if (fd_ < 0)
+      throw std::runtime_error(std::string("bcap: cannot open a ") + (udp ? "UDP" : "TCP") +
+                               " socket: " + std::strerror(errno));
     int so_error = 0;
     if (connect(fd_, reinterpret_cast<const sockaddr*>(&controller), sizeof controller) != 0) {
       so_error = errno;
@@ -113,12 +118,19 @@ Arm::Arm(const Config& config)
     sleep_ns(100000000);
   }
   const int on = 1;
-  setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &on, sizeof on);  // one packet a cycle: no Nagle delay
+  if (!udp) setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &on, sizeof on);  // one packet a cycle: no Nagle delay
 
   try {
-    call_or_throw(kControllerConnect,
-                  {Variant::bstr(""), Variant::bstr(config_.provider), Variant::bstr(config_.address), Variant::bstr("")},
-                  "Controller_Connect");
+    const std::vector<Variant> connect_args = {Variant::bstr(""), Variant::bstr(config_.provider),
+                                               Variant::bstr(config_.address), Variant::bstr("")};
+    // over UDP a controller not listening yet shows as a refused datagram: waited for, as a
+    // refused TCP connection is above
+    while (!call(kControllerConnect, connect_args, static_cast<int64_t>(config_.setup_timeout * 1e9))) {
+      if (!refused_ || monotonic_ns() + 100000000 > deadline)
+        throw std::runtime_error("bcap: Controller_Connect: " + error_ +
+                                 (refused_ ? " (is it powered and reachable, with b-CAP enabled on that port?)" : ""));
+      sleep_ns(100000000);
+    }
     if (reply_.args.empty() || !reply_.args[0].is_integer())
       throw std::runtime_error("bcap: Controller_Connect's reply carries no handle");
     controller_ = static_cast<uint32_t>(reply_.args[0].integer);
@@ -160,7 +172,8 @@ Arm::~Arm() {
 std::string Arm::description() const {
   char buf[96];
   std::snprintf(buf, sizeof buf, ", slave mode J-type, cycle %.1f ms", config_.cycle * 1e3);
-  return "bcap (DENSO b-CAP over TCP to " + endpoint_ + ", " + config_.provider + buf + ")";
+  return std::string("bcap (DENSO b-CAP over ") + (config_.transport == Transport::udp ? "UDP" : "TCP") + " to " +
+         endpoint_ + ", " + config_.provider + buf + ")";
 }
 
 bool Arm::read_state(ArmState& out) {
@@ -196,16 +209,32 @@ void Arm::fail(const std::string& reason) {
   log_error(reason);
 }
 
-bool Arm::call(int32_t id, const std::vector<Variant>& args, int64_t timeout_ns) {
+uint16_t Arm::next_serial() {
+  serial_ = serial_ == 0xffff ? 1 : serial_ + 1;  // 1..0xffff, as bcapclient.py counts
+  return serial_;
+}
+
+bool Arm::accept_reply() {
+  last_hresult_ = reply_.id;
+  if (reply_.id >= 0) return true;
+  error_ = "HRESULT " + hresult_hex(reply_.id);
+  const std::string meaning = hresult_meaning(reply_.id);
+  if (!meaning.empty()) error_ += " (" + meaning + ")";
+  for (const Variant& a : reply_.args)
+    if (a.vt == kVtBstr && !a.text.empty()) error_ += ": " + a.text;
+  return false;
+}
+
+bool Arm::call(int32_t id, const std::vector<Variant>& args, int64_t timeout_ns, int tries) {
   if (fd_ < 0) {
     error_ = "the connection is closed";
     return false;
   }
-  serial_ = serial_ == 0xffff ? 1 : serial_ + 1;  // 1..0xffff, as bcapclient.py counts
-  request_.serial = serial_;
+  request_.serial = next_serial();
   request_.reserved = 0;
   request_.id = id;
   if (&request_.args != &args) request_.args = args;
+  if (config_.transport == Transport::udp) return call_udp(tries > 0 ? tries : config_.udp_retries, timeout_ns);
   encode(request_, out_);
   for (std::size_t sent = 0; sent < out_.size();) {
     const ssize_t n = ::send(fd_, out_.data() + sent, out_.size() - sent, MSG_NOSIGNAL);
@@ -235,16 +264,7 @@ bool Arm::call(int32_t id, const std::vector<Variant>& args, int64_t timeout_ns)
         return false;
       }
       if (reply_.id == kExecuting) continue;  // the final reply follows
-      last_hresult_ = reply_.id;
-      if (reply_.id < 0) {
-        error_ = "HRESULT " + hresult_hex(reply_.id);
-        const std::string meaning = hresult_meaning(reply_.id);
-        if (!meaning.empty()) error_ += " (" + meaning + ")";
-        for (const Variant& a : reply_.args)
-          if (a.vt == kVtBstr && !a.text.empty()) error_ += ": " + a.text;
-        return false;
-      }
-      return true;
+      return accept_reply();
     }
     const int64_t left = deadline - monotonic_ns();
     if (left <= 0) {
@@ -269,6 +289,52 @@ bool Arm::call(int32_t id, const std::vector<Variant>& args, int64_t timeout_ns)
     }
     stream_.feed(buffer, static_cast<std::size_t>(n));
   }
+}
+
+bool Arm::call_udp(int tries, int64_t timeout_ns) {
+  refused_ = false;
+  const uint16_t first = request_.serial;
+  const int64_t per_try = timeout_ns / tries;
+  for (int attempt = 0; attempt < tries; ++attempt) {
+    if (attempt > 0) {
+      request_.serial = next_serial();
+      request_.reserved = first;  // a retry names the first try (bCAPConnectionUDP.cs)
+    }
+    encode(request_, out_);
+    if (::send(fd_, out_.data(), out_.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(out_.size())) {
+      refused_ = errno == ECONNREFUSED;
+      error_ = "sending to " + endpoint_ + " failed: " + std::strerror(errno);
+      return false;
+    }
+    const int64_t deadline = monotonic_ns() + per_try;
+    for (;;) {
+      const int64_t left = deadline - monotonic_ns();
+      if (left <= 0) break;
+      pollfd p{fd_, POLLIN, 0};
+      if (poll(&p, 1, static_cast<int>(std::max<int64_t>(1, (left + 999999) / 1000000))) <= 0) continue;
+      uint8_t datagram[65536];
+      const ssize_t n = ::recv(fd_, datagram, sizeof datagram, 0);
+      if (n < 0) {
+        if (errno == EAGAIN || errno == EINTR) continue;
+        refused_ = errno == ECONNREFUSED;
+        error_ = "receiving from " + endpoint_ + " failed: " + std::strerror(errno) +
+                 (refused_ ? " (nothing listens on that UDP port)" : "");
+        return false;
+      }
+      std::string why;
+      if (!decode(datagram, static_cast<std::size_t>(n), reply_, why)) {
+        error_ = "malformed reply from " + endpoint_ + ": " + why;
+        return false;
+      }
+      if (reply_.serial != request_.serial) continue;  // a late reply to an earlier try
+      if (reply_.id == kExecuting) continue;           // the final reply follows
+      return accept_reply();
+    }
+  }
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.1f ms (%d %s)", double(timeout_ns) * 1e-6, tries, tries == 1 ? "try" : "tries");
+  error_ = "no reply from " + endpoint_ + " within " + buf;
+  return false;
 }
 
 bool Arm::call_or_throw(int32_t id, const std::vector<Variant>& args, const std::string& step) {
@@ -369,7 +435,7 @@ void Arm::loop() {
     wire[2] = config_.j3_sign * (q(2) - config_.j3_offset) * 1e3;
     wire[3] = q(3) * kDeg;
     last_send = monotonic_ns();
-    if (!call(kRobotExecute, request_.args, timeout)) {
+    if (!call(kRobotExecute, request_.args, timeout, 1)) {  // never sent again: a late set-point is worse
       fail("bcap: slvMove: " + error_ + "; robot stopped");
       break;
     }

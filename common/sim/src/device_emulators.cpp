@@ -72,6 +72,7 @@ BcapControllerConfig bcap_controller_config_from_config(const ConfigNode& sim_se
   const ConfigNode s = sim_section.section("bcap");
   c.address = ipv4_or_fail(s, "controller");
   c.port = static_cast<uint16_t>(s.integer_or("port", bcap::kDefaultPort, 0, 65535));
+  c.udp = s.text_or("transport", "tcp", {"tcp", "udp"}) == "udp";
   c.cycle = s.number_or("cycle", c.cycle, 0.001, 0.1);
   c.watchdog = s.number_or("watchdog", c.watchdog, 2 * c.cycle, 5.0);
   s.finish();
@@ -93,12 +94,13 @@ NetFtConfig netft_config_from_config(const ConfigNode& sim_section) {
 
 BcapController::BcapController(const BcapControllerConfig& config, const Vec4& measured)
     : config_(config), measured_(measured), have_measured_(true) {
-  listen_fd_ = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  listen_fd_ = socket(AF_INET, (config_.udp ? SOCK_DGRAM : SOCK_STREAM) | SOCK_CLOEXEC, 0);
   if (listen_fd_ < 0) throw std::runtime_error(std::string("b-CAP emulator: socket: ") + std::strerror(errno));
   const int on = 1;
   setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &on, sizeof on);
   const sockaddr_in a = endpoint(config_.address, config_.port);
-  if (bind(listen_fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 || listen(listen_fd_, 1) != 0) {
+  if (bind(listen_fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 ||
+      (!config_.udp && listen(listen_fd_, 1) != 0)) {
     const std::string why = std::strerror(errno);
     ::close(listen_fd_);
     throw std::runtime_error("b-CAP emulator: cannot listen on " + config_.address + ":" +
@@ -125,8 +127,96 @@ bool BcapController::exchange(const Vec4& measured, int64_t now_ns, Vec4& q_set,
   return true;
 }
 
+// How a session receives its requests and sends its replies.
+struct BcapController::Link {
+  enum class Next { request, idle, closed };
+  virtual ~Link() = default;
+  /// Waits up to `timeout_ms` for a request. closed: the session ends (the client went away).
+  virtual Next next(bcap::Packet& request, int timeout_ms) = 0;
+  virtual bool send(const std::vector<uint8_t>& bytes) = 0;
+};
+
+// A TCP connection: a byte stream cut into packets; a malformed one closes it.
+struct BcapController::TcpLink final : Link {
+  explicit TcpLink(int fd_) : fd(fd_) {}
+  int fd;
+  bcap::StreamDecoder stream;
+  Next next(bcap::Packet& request, int timeout_ms) override {
+    std::string error;
+    const bcap::StreamDecoder::Status st = stream.next(request, error);
+    if (st == bcap::StreamDecoder::Status::packet) return Next::request;
+    if (st == bcap::StreamDecoder::Status::malformed) {
+      log_warn("b-CAP emulator: malformed request (" + error + "): connection closed");
+      return Next::closed;
+    }
+    pollfd c{fd, POLLIN, 0};
+    if (poll(&c, 1, timeout_ms) <= 0) return Next::idle;
+    uint8_t buffer[4096];
+    const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+    if (n <= 0) {
+      log_info("b-CAP emulator: the client disconnected");
+      return Next::closed;
+    }
+    stream.feed(buffer, static_cast<std::size_t>(n));
+    return Next::idle;
+  }
+  bool send(const std::vector<uint8_t>& bytes) override {
+    return ::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(bytes.size());
+  }
+};
+
+// UDP: a request per datagram, the reply to its sender. A sender other than the session's
+// ends the session; its datagram opens the next one.
+struct BcapController::UdpLink final : Link {
+  explicit UdpLink(int fd_) : fd(fd_) {}
+  int fd;
+  sockaddr_in peer{};
+  bool has_peer = false;
+  std::vector<uint8_t> held;  // the first datagram of the next session
+  sockaddr_in held_from{};
+  Next next(bcap::Packet& request, int timeout_ms) override {
+    std::vector<uint8_t> datagram;
+    sockaddr_in from{};
+    if (!held.empty()) {
+      datagram.swap(held);
+      from = held_from;
+    } else {
+      pollfd c{fd, POLLIN, 0};
+      if (poll(&c, 1, timeout_ms) <= 0) return Next::idle;
+      datagram.resize(65536);
+      socklen_t len = sizeof from;
+      const ssize_t n = recvfrom(fd, datagram.data(), datagram.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
+      if (n <= 0) return Next::idle;
+      datagram.resize(static_cast<std::size_t>(n));
+    }
+    if (has_peer && (from.sin_addr.s_addr != peer.sin_addr.s_addr || from.sin_port != peer.sin_port)) {
+      held.swap(datagram);
+      held_from = from;
+      has_peer = false;
+      log_info("b-CAP emulator: a datagram from another client: a new session");
+      return Next::closed;
+    }
+    if (!has_peer) log_info("b-CAP emulator: a client sent its first datagram");
+    peer = from;
+    has_peer = true;
+    std::string error;
+    if (bcap::decode(datagram.data(), datagram.size(), request, error)) return Next::request;
+    log_warn("b-CAP emulator: malformed datagram (" + error + "): dropped");
+    return Next::idle;
+  }
+  bool send(const std::vector<uint8_t>& bytes) override {
+    return ::sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&peer), sizeof peer) ==
+           static_cast<ssize_t>(bytes.size());
+  }
+};
+
 void BcapController::serve() {
   pthread_setname_np(pthread_self(), "bcap-emulator");
+  if (config_.udp) {
+    UdpLink link(listen_fd_);
+    while (!stopping_) handle_session(link);
+    return;
+  }
   pollfd p{listen_fd_, POLLIN, 0};
   while (!stopping_) {
     if (poll(&p, 1, 50) <= 0) continue;
@@ -135,17 +225,17 @@ void BcapController::serve() {
     const int on = 1;
     setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &on, sizeof on);
     log_info("b-CAP emulator: a client connected");
-    handle_client(fd);
+    TcpLink link(fd);
+    handle_session(link);
     ::close(fd);
   }
 }
 
-// One client at a time, as the cell's one driver is; its session ends with the connection.
-void BcapController::handle_client(int fd) {
-  bcap::StreamDecoder stream;
+// One client at a time, as the cell's one driver is; its session ends with the connection
+// (TCP) or when another client speaks (UDP).
+void BcapController::handle_session(Link& link) {
   bcap::Packet request, reply;
   std::vector<uint8_t> out;
-  std::string error;
   bool taken = false, motor = false, slave = false;
   std::string variable;
   Vec4 last = Vec4::Zero();  // the last accepted set-point
@@ -163,7 +253,7 @@ void BcapController::handle_client(int fd) {
     reply.id = hr;
     reply.args = std::move(args);
     bcap::encode(reply, out);
-    return ::send(fd, out.data(), out.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(out.size());
+    return link.send(out);
   };
   const auto refuse = [&](uint32_t hr, const std::string& message) {
     ++refused_;
@@ -173,7 +263,7 @@ void BcapController::handle_client(int fd) {
     return send_reply(static_cast<int32_t>(hr), {bcap::Variant::bstr(message)});
   };
   const auto end_session = [&] {
-    if (slave) log_warn("b-CAP emulator: the client left slave mode by disconnecting: the arm held");
+    if (slave) log_warn("b-CAP emulator: the client left slave mode by going away: the arm held");
   };
 
   for (;;) {
@@ -183,23 +273,9 @@ void BcapController::handle_client(int fd) {
       log_warn("b-CAP emulator: no slvMove for " + std::to_string(int(config_.watchdog * 1e3)) +
                " ms in slave mode: slave mode left, the arm held");
     }
-    bcap::StreamDecoder::Status st = stream.next(request, error);
-    if (st == bcap::StreamDecoder::Status::malformed) {
-      log_warn("b-CAP emulator: malformed request (" + error + "): connection closed");
-      return end_session();
-    }
-    if (st == bcap::StreamDecoder::Status::need_more) {
-      pollfd c{fd, POLLIN, 0};
-      if (poll(&c, 1, 20) <= 0) continue;
-      uint8_t buffer[4096];
-      const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
-      if (n <= 0) {
-        log_info("b-CAP emulator: the client disconnected");
-        return end_session();
-      }
-      stream.feed(buffer, static_cast<std::size_t>(n));
-      continue;
-    }
+    const Link::Next next = link.next(request, 20);
+    if (next == Link::Next::closed) return end_session();
+    if (next == Link::Next::idle) continue;
     bool sent = true;
     const auto& a = request.args;
     const auto handle_is = [&](uint32_t h) { return !a.empty() && a[0].is_integer() && uint32_t(a[0].integer) == h; };

@@ -1,6 +1,17 @@
 #pragma once
-// A DENSO SCARA (HSR, HS series on an RC8/RC9 controller) in b-CAP slave mode over TCP
-// (codec: bcap_codec.hpp; docs/drivers.md for the controller's side).
+// A DENSO SCARA (HSR, HS series on an RC8/RC9 controller) in b-CAP slave mode over TCP, or
+// over UDP (`transport: udp`; codec: bcap_codec.hpp; docs/drivers.md for the controller's
+// side).
+//
+// UDP, as DENSO's reference client does it (DENSORobot/orin_bcap,
+// CSharp/bCAPClient/Src/bCAPConnectionUDP.cs): one packet per datagram, only the
+// controller's datagrams taken (a connected socket); a reply of another serial is a late
+// reply to an earlier try and is dropped, not an error; a set-up or shut-down request
+// without a reply is sent again, up to `udp_retries` tries in all (1 to 7, the reference's
+// RETRY_MIN and RETRY_MAX) within `setup_timeout`, each try with a new serial and the first
+// try's serial in the reserved field. A cyclic slvMove is never sent again: no reply within
+// cycle + reply_margin fails the driver, as over TCP. An ICMP port unreachable (nothing
+// listens on that port) is waited out during set-up like a refused TCP connection.
 //
 // Set-up, each step a request answered within `setup_timeout` (any failure: the constructor
 // undoes what it did, in reverse, and throws naming the step and the controller's error):
@@ -46,9 +57,13 @@
 
 namespace cell::drivers::bcap {
 
+enum class Transport { tcp, udp };
+
 struct Config {
   std::string address;  ///< the controller's IPv4 address
   uint16_t port = kDefaultPort;
+  Transport transport = Transport::tcp;
+  int udp_retries = 3;  ///< UDP: tries of a set-up or shut-down request in all (1..7)
   std::string provider = "CaoProv.DENSO.RC8";  ///< the ORiN provider of the controller
   std::string robot = "Arm";                   ///< Controller_GetRobot's name
   double cycle = 0.008;          ///< [s] the controller's slave-mode cycle
@@ -89,8 +104,12 @@ class Arm final : public ArmDriver {
   uint64_t clamped() const { return clamped_.load(); }    ///< set-points limited before sending
 
  private:
-  // One request and its reply within `timeout_ns`: false with the reason in error_.
-  bool call(int32_t id, const std::vector<Variant>& args, int64_t timeout_ns);
+  // One request and its reply within `timeout_ns`: false with the reason in error_. Over
+  // UDP, `tries` datagrams at most (0: udp_retries), the timeout shared among them.
+  bool call(int32_t id, const std::vector<Variant>& args, int64_t timeout_ns, int tries = 0);
+  bool call_udp(int tries, int64_t timeout_ns);
+  bool accept_reply();  // reply_ in hand: its HRESULT, false with error_ for a failed one
+  uint16_t next_serial();
   bool call_or_throw(int32_t id, const std::vector<Variant>& args, const std::string& step);
   bool execute(const std::string& command, const Variant& parameter, int64_t timeout_ns);
   std::vector<double> read_variable(const std::string& name);
@@ -105,6 +124,7 @@ class Arm final : public ArmDriver {
   std::string endpoint_;
   int fd_ = -1;
   uint16_t serial_ = 0;
+  bool refused_ = false;  // UDP: the last call met an ICMP port unreachable
   StreamDecoder stream_;
   std::vector<uint8_t> out_;
   Packet request_, reply_;

@@ -2,7 +2,8 @@
 // The real devices' protocols spoken by the simulated cell, so that the real drivers run
 // against it (STYLE: "a simulator that speaks exactly the hardware's messages"), DDS-free:
 //
-// BcapController: a DENSO RC8 in b-CAP slave mode over TCP, the subset the bcap driver uses
+// BcapController: a DENSO RC8 in b-CAP slave mode over TCP or UDP (`transport`), the subset
+// the bcap driver uses
 // (drivers/bcap.hpp): Controller_Connect/GetRobot/Disconnect, Robot_GetVariable with the
 // arm's lengths and soft limits, Variable_GetValue/Release, Robot_Release, Robot_Execute
 // CurJnt, TakeArm, GiveArm, Motor, slvChangeMode (0 and 0x002) and slvMove. slvMove is
@@ -12,7 +13,9 @@
 // with 0x84201482 "command speed limit over", slvMove outside slave mode with 0x83500121;
 // after a refused set-point the controller leaves slave mode and holds the arm, as an RC8
 // does on an error. A client that goes silent in slave mode for `watchdog` or disconnects:
-// slave mode left, the arm held. Between two cycles the set-point is ramped linearly, as the
+// slave mode left, the arm held. Over UDP one request per datagram, answered to its sender;
+// a malformed datagram is dropped; a datagram from another sender than the session's starts a
+// new session (as a new TCP connection would). Between two cycles the set-point is ramped linearly, as the
 // controller's own interpolation does, so the arm's servo sees a smooth command.
 //
 // NetFt: an ATI Net F/T's RDT stream over UDP (drivers/netft.hpp): a start request streams
@@ -38,6 +41,7 @@ namespace cell::sim {
 struct BcapControllerConfig {
   std::string address = "127.0.0.1";
   uint16_t port = 5007;
+  bool udp = false;          ///< transport: UDP datagrams, else a TCP stream
   double cycle = 0.008;      ///< [s] the slave mode's cycle
   double watchdog = 0.1;     ///< [s] slave mode without a slvMove for this long: left, arm held
   ScaraGeometry arm;         ///< the controller's parameters: lengths, soft limits, joint speeds
@@ -65,9 +69,11 @@ class BcapController {
   uint64_t refused() const { return refused_.load(); }    ///< slvMove refused
 
  private:
-  struct Session;
+  struct Link;
+  struct TcpLink;
+  struct UdpLink;
   void serve();
-  void handle_client(int fd);
+  void handle_session(Link& link);
 
   BcapControllerConfig config_;
   int listen_fd_ = -1;
