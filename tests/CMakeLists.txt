@@ -8,6 +8,7 @@ add_subdirectory(security)
 add_subdirectory(system)
 add_subdirectory(corpora)
 add_subdirectory(faults)
+add_subdirectory(interop)
 
 # the suite's layers: each test carries one (scripts/test -L LAYER)
 set(cell_test_layers unit sim claims integration faults system corpora)

@@ -72,6 +72,10 @@ class Participant {
     auto it = topics_.find(name);
     if (it != topics_.end()) return it->second;
     fdds::TypeSupport type(new PST());
+    // The type object stays in discovery (cellctl decodes the topics from it); the XTypes
+    // type information does not: Cyclone DDS 0.10 refuses Fast DDS 2.9's as an invalid
+    // parameter and drops every endpoint that carries it (docs/interop.md).
+    type->auto_fill_type_information(false);
     const std::string type_name = type.get_type_name();
     if (type.register_type(participant_) != kOk)
       throw DdsError("cannot register type " + type_name);
