@@ -170,19 +170,17 @@ TEST(RequestDelivery, CellctlSendsALearnRequestAgainUntilAnswered) {
 }
 
 // The real cell without cell-learn, and a raw request writer of the test's own.
-class RealCellForce : public ::testing::Test {
+class RealCellForce : public test::CellTest {
  protected:
   void SetUp() override {
-    fs::remove_all(test::test_log_dir());
-    procs_ = std::make_unique<test::CellProcesses>(CELL_SERVICES_DIR, CELL_CONFIG_FILE, test::test_log_dir());
-    procs_->start_all({"cell-sim", "cell-sensor", "cell-motion", "cell-force"});
-    client_ = std::make_unique<test::CellClient>(procs_->domain());
-    ASSERT_TRUE(client_->wait_ready(30s)) << "cell not ready:" << client_->not_ready();
+    ASSERT_NO_FATAL_FAILURE(test::CellTest::SetUp());
     raw_ = std::make_unique<cell::dds::Writer<msg::TaskRequestPubSubType>>(client_->participant(), topics::kTaskRequest,
                                                                          qos::kRequestWriter);
   }
-  std::unique_ptr<test::CellProcesses> procs_;
-  std::unique_ptr<test::CellClient> client_;
+  void TearDown() override {
+    raw_.reset();  // before the participant it writes through
+    test::CellTest::TearDown();
+  }
   std::unique_ptr<cell::dds::Writer<msg::TaskRequestPubSubType>> raw_;
 };
 

@@ -66,22 +66,7 @@ std::map<std::string, std::map<std::string, std::string>> fields(const std::stri
   return out;
 }
 
-class OtherVendor : public ::testing::Test {
- protected:
-  void SetUp() override {
-    fs::remove_all(test::test_log_dir());
-    procs_ = std::make_unique<test::CellProcesses>(CELL_SERVICES_DIR, CELL_CONFIG_FILE, test::test_log_dir());
-    procs_->start_all({"cell-sim", "cell-sensor", "cell-motion", "cell-force"});
-    client_ = std::make_unique<test::CellClient>(procs_->domain());
-    ASSERT_TRUE(client_->wait_ready(30s)) << "cell not ready:" << client_->not_ready();
-  }
-  void TearDown() override {
-    client_.reset();
-    if (procs_) procs_->stop_all();
-  }
-  std::unique_ptr<test::CellProcesses> procs_;
-  std::unique_ptr<test::CellClient> client_;
-};
+using OtherVendor = test::CellTest;
 
 TEST_F(OtherVendor, ACycloneDdsReaderReceivesTheWrenchTheRobotStateAndTheTaskStatus) {
   const PeerRun r = cyclone_peer(procs_->domain(), "read 15");

@@ -255,4 +255,25 @@ class CellClient {
   std::string not_ready_;
 };
 
+#if defined(CELL_TEST_LOG_DIR) && defined(CELL_SERVICES_DIR) && defined(CELL_CONFIG_FILE)
+/// A test with a cell of its own: the simulated cell's four services on the test's domain,
+/// its logs in test_log_dir(), a client that waited for the cell to be ready; stopped after.
+class CellTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::filesystem::remove_all(test_log_dir());
+    procs_ = std::make_unique<CellProcesses>(CELL_SERVICES_DIR, CELL_CONFIG_FILE, test_log_dir());
+    procs_->start_all({"cell-sim", "cell-sensor", "cell-motion", "cell-force"});
+    client_ = std::make_unique<CellClient>(procs_->domain());
+    ASSERT_TRUE(client_->wait_ready(std::chrono::seconds(30))) << "cell not ready:" << client_->not_ready();
+  }
+  void TearDown() override {
+    client_.reset();
+    if (procs_) procs_->stop_all();
+  }
+  std::unique_ptr<CellProcesses> procs_;
+  std::unique_ptr<CellClient> client_;
+};
+#endif
+
 }  // namespace cell::test
