@@ -93,4 +93,5 @@ learn:
   torque_max: 0.05                   # [N*m] ... and |Mz| <= torque_max
   min_dt: 0.5                        # [s] minimum time between two control points
   compliance: 0.0005                 # [m/N] the wrist's 1/(2000 N/m): points moved to where the part was
+  standoff: 0.001                    # [m] ... and this far from a wall the run leant on (docs/evaluation.md)
   sync_period: 0.05                  # [s] fsync period of the recordings: at most this much is at risk

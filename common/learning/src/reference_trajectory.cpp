@@ -62,6 +62,12 @@ std::vector<std::size_t> select_samples(const std::vector<RunSample>& run,
     throw LearningError("compliance must be a finite number >= 0 [m/N]");
   if (!(p.min_dt >= 0.0) || !std::isfinite(p.min_dt))
     throw LearningError("min_dt must be a finite number >= 0 [s]");
+  if (!(p.standoff >= 0.0) || !std::isfinite(p.standoff))
+    throw LearningError("standoff must be a finite number >= 0 [m]");
+  if (!(p.standoff_window > 0.0) || !std::isfinite(p.standoff_window))
+    throw LearningError("standoff_window must be a finite number > 0 [s]");
+  if (!(p.wall_force >= 0.0) || !std::isfinite(p.wall_force))
+    throw LearningError("wall_force must be a finite number >= 0 [N]");
   if (run.size() < 2)
     throw LearningError("a reference trajectory needs at least 2 samples, the run has " +
                         std::to_string(run.size()));
@@ -293,6 +299,20 @@ ReferenceTrajectory ReferenceTrajectory::load_file(const std::string& path) {
   return load(in, path);
 }
 
+static Eigen::Vector2d away_from_wall(const std::vector<RunSample>& run, std::size_t i, const LearningParams& p) {
+  // the window's samples: their mean lateral force, and the path's direction across it
+  std::size_t a = i, b = i;
+  while (a > 0 && run[i].t - run[a - 1].t <= p.standoff_window) --a;
+  while (b + 1 < run.size() && run[b + 1].t - run[i].t <= p.standoff_window) ++b;
+  Eigen::Vector2d f = Eigen::Vector2d::Zero();
+  for (std::size_t k = a; k <= b; ++k) f += run[k].force.head<2>();
+  f /= double(b - a + 1);
+  const Eigen::Vector2d along = run[b].pose.head<2>() - run[a].pose.head<2>();
+  if (along.norm() > 1e-9) f -= f.dot(along.normalized()) * along.normalized();  // a push along the path is no wall
+  if (f.norm() <= p.wall_force) return Eigen::Vector2d::Zero();
+  return f.normalized();
+}
+
 ReferenceTrajectory learn_reference_trajectory(const std::vector<RunSample>& run,
                                                const LearningParams& params) {
   const std::vector<std::size_t> selected = select_samples(run, params);
@@ -304,6 +324,7 @@ ReferenceTrajectory learn_reference_trajectory(const std::vector<RunSample>& run
     ControlPoint c{run[i].t, run[i].pose};
     // where the part was, not where the robot was: the wrist gave way by compliance * F
     c.pose.head<2>() += params.compliance * run[i].force.head<2>();
+    if (params.standoff > 0.0) c.pose.head<2>() += params.standoff * away_from_wall(run, i, params);
     points.push_back(c);
   }
   return ReferenceTrajectory::from_control_points(std::move(points));

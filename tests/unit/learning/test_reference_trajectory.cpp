@@ -116,6 +116,45 @@ TEST(ReferenceSelection, RejectsRunsItCannotUse) {
   EXPECT_CONTAINS(error_of<LearningError>([&] { (void)select_samples(run, p); }), "min_dt");
 }
 
+// ---- the distance to the walls
+
+// A run along +x leaning on a wall at -y: in contact (3 N pushing +y) but for quiet moments
+// every 0.5 s, where it just touches. Each control point keeps `standoff` from that wall.
+TEST(ReferenceStandoff, ControlPointsAreMovedAwayFromTheWallTheRunLeantOn) {
+  std::vector<RunSample> run;
+  for (int i = 0; i <= 500; ++i) {
+    const double t = 0.01 * i;
+    RunSample s = sample(t, Eigen::Vector4d(0.4 + 0.01 * t, -0.01, 0.06, 0.0), 0.0);
+    s.force = i % 50 == 0 ? Eigen::Vector3d(0.0, 0.3, 0.0) : Eigen::Vector3d(0.0, 3.0, 0.0);
+    run.push_back(s);
+  }
+  LearningParams p;
+  p.force_max = 1.0;
+  p.min_dt = 0.0;
+  p.standoff = 0.001;
+  const ReferenceTrajectory r = learn_reference_trajectory(run, p);
+  ASSERT_GE(r.control_points().size(), 5u);
+  for (const auto& cp : r.control_points()) {
+    EXPECT_NEAR(cp.pose(1), -0.01 + 0.001, 1e-12) << "t " << cp.t << ": not 1 mm off the wall, toward +y";
+    EXPECT_NEAR(cp.pose(0), 0.4 + 0.01 * cp.t, 1e-12) << "moved along the path";
+  }
+  // a push along the path (a face met head on) is no wall; nor is a force below wall_force
+  for (auto& s : run) s.force = Eigen::Vector3d(-3.0, 0.0, 0.0);
+  p.force_max = 5.0;
+  for (const auto& cp : learn_reference_trajectory(run, p).control_points()) EXPECT_NEAR(cp.pose(1), -0.01, 1e-12);
+  for (auto& s : run) s.force = Eigen::Vector3d(0.0, 0.4, 0.0);
+  for (const auto& cp : learn_reference_trajectory(run, p).control_points()) EXPECT_NEAR(cp.pose(1), -0.01, 1e-12);
+  // the paper's method: no standoff
+  for (auto& s : run) s.force = Eigen::Vector3d(0.0, 3.0, 0.0);
+  p.standoff = 0.0;
+  for (const auto& cp : learn_reference_trajectory(run, p).control_points()) EXPECT_NEAR(cp.pose(1), -0.01, 1e-12);
+  p.standoff = -0.001;
+  EXPECT_CONTAINS(test::error_of<LearningError>([&] { (void)learn_reference_trajectory(run, p); }), "standoff");
+  p.standoff = 0.001;
+  p.standoff_window = 0.0;
+  EXPECT_CONTAINS(test::error_of<LearningError>([&] { (void)learn_reference_trajectory(run, p); }), "standoff_window");
+}
+
 // ---- the spline
 
 TEST(ReferenceTrajectory, PassesThroughItsControlPoints) {

@@ -63,6 +63,15 @@ struct LearningParams {
   /// where the robot was: a run that slid along a wall then yields a reference that clears
   /// it. 0 (the paper's method): the robot's recorded poses as they are.
   double compliance = 0.0;
+  /// [m] distance to keep from a wall the run touched. Around each control point (within
+  /// ±standoff_window) the run's mean lateral force, its part across the path's direction
+  /// there, points away from the wall it leant on (the force of the parts on the tool); when
+  /// it exceeds wall_force, the point is moved by `standoff` that way. The run was at the
+  /// wall when it learnt (its quiet samples just touch it); the reference then runs beside
+  /// it. 0 (the paper's method): no such move.
+  double standoff = 0.0;
+  double standoff_window = 0.5;  ///< [s]
+  double wall_force = 0.5;       ///< [N]
 };
 
 struct ControlPoint {
