@@ -5,6 +5,7 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 set(CELL_IDL_FILES ${CMAKE_CURRENT_SOURCE_DIR}/cell.idl)
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/cell/msg)
 set(gen_sources)
+set(gen_headers)
 foreach(idl ${CELL_IDL_FILES})
   get_filename_component(name ${idl} NAME_WE)
   set(outs ${gen_dir}/${name}.cxx ${gen_dir}/${name}.h
@@ -19,13 +20,19 @@ foreach(idl ${CELL_IDL_FILES})
     COMMENT "fastddsgen ${name}.idl"
     VERBATIM)
   list(APPEND gen_sources ${outs})
+  list(APPEND gen_headers ${gen_dir}/${name}.h ${gen_dir}/${name}PubSubTypes.h ${gen_dir}/${name}TypeObject.h)
 endforeach()
 
 add_library(cell_msgs STATIC ${gen_sources})
 target_include_directories(cell_msgs SYSTEM PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
-  $<BUILD_INTERFACE:${gen_dir}>)
+  $<BUILD_INTERFACE:${gen_dir}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/cell/msg>)
 target_link_libraries(cell_msgs PUBLIC fastrtps fastcdr)
 set_target_properties(cell_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_features(cell_msgs PUBLIC cxx_std_17)
 add_library(cell::msgs ALIAS cell_msgs)
+
+# installed as in the build tree: cell/msg/cell.h, found as "cell.h" too
+install(FILES ${gen_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cell/msg)

@@ -15,26 +15,30 @@ target_link_libraries(cell-motion PRIVATE cell::driver_factory cell::motion cell
 cell_service(cell-force cell-force/main.cpp)
 target_link_libraries(cell-force PRIVATE cell::control cell::dds cell::dds_convert)
 
-cell_service(cell-sim cell-sim/main.cpp)
-target_link_libraries(cell-sim PRIVATE cell::sim cell::sim_devices cell::kinematics cell::dds)
-
-cell_service(cellctl cellctl/main.cpp cellctl/introspect.cpp)
-target_link_libraries(cellctl PRIVATE cell::control cell::dds cell::dds_convert cell::introspection cell::learning)
-
-cell_service(cell-calibrate cell-calibrate/main.cpp)
-target_link_libraries(cell-calibrate PRIVATE cell::calibration cell::calibration_procedure cell::evaluation cell::dds)
+cell_service(cellctl cellctl/main.cpp cellctl/introspect.cpp cellctl/wire.cpp cellctl/bridge.cpp)
+target_link_libraries(cellctl PRIVATE cell::control cell::dds cell::dds_convert cell::introspection cell::learning cell::foxglove)
 
 cell_service(cell-learn cell-learn/main.cpp)
 target_link_libraries(cell-learn PRIVATE cell::learning cell::dds cell::dds_convert)
 
 cell_service(cell-bench cell-bench/main.cpp)
-target_link_libraries(cell-bench PRIVATE cell::dds)
+target_link_libraries(cell-bench PRIVATE cell::dds cell::foxglove)
 
-cell_service(cell-eval cell-eval/main.cpp)
-target_link_libraries(cell-eval PRIVATE cell::evaluation cell::control Threads::Threads)
-target_compile_definitions(cell-eval PRIVATE
-  CELL_INSTALLED_CONFIG_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cell/config"
-  CELL_SOURCE_CONFIG_DIR="${CELL_SOURCE_DEPLOY_DIR}/config"
-  CELL_INSTALLED_SCRIPT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cell/scripts"
-  CELL_SOURCE_SCRIPT_DIR="${PROJECT_SOURCE_DIR}/scripts")
-install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_eval.py DESTINATION ${CMAKE_INSTALL_DATADIR}/cell/scripts)
+# What needs the simulator (CELL_WITH_MUJOCO): cell-sim; cell-calibrate, whose --simulate
+# runs the procedure in process; cell-eval.
+if(CELL_WITH_MUJOCO)
+  cell_service(cell-sim cell-sim/main.cpp)
+  target_link_libraries(cell-sim PRIVATE cell::sim cell::sim_devices cell::kinematics cell::dds)
+
+  cell_service(cell-calibrate cell-calibrate/main.cpp)
+  target_link_libraries(cell-calibrate PRIVATE cell::calibration cell::calibration_procedure cell::evaluation cell::dds)
+
+  cell_service(cell-eval cell-eval/main.cpp)
+  target_link_libraries(cell-eval PRIVATE cell::evaluation cell::control Threads::Threads)
+  target_compile_definitions(cell-eval PRIVATE
+    CELL_INSTALLED_CONFIG_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cell/config"
+    CELL_SOURCE_CONFIG_DIR="${CELL_SOURCE_DEPLOY_DIR}/config"
+    CELL_INSTALLED_SCRIPT_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cell/scripts"
+    CELL_SOURCE_SCRIPT_DIR="${PROJECT_SOURCE_DIR}/scripts")
+  install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_eval.py DESTINATION ${CMAKE_INSTALL_DATADIR}/cell/scripts)
+endif()

@@ -9,6 +9,7 @@ add_subdirectory(system)
 add_subdirectory(corpora)
 add_subdirectory(faults)
 add_subdirectory(interop)
+add_subdirectory(package)
 
 # the suite's layers: each test carries one (scripts/test -L LAYER)
 set(cell_test_layers unit sim claims integration faults system corpora)

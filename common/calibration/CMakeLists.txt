@@ -1,15 +1,18 @@
 add_library(cell_calibration src/sensor_frame.cpp)
-target_include_directories(cell_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cell_calibration PUBLIC Eigen3::Eigen cell::core PRIVATE cell::warnings)
+target_include_directories(cell_calibration PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(cell_calibration PUBLIC Eigen3::Eigen cell::core PRIVATE $<BUILD_INTERFACE:cell::warnings>)
 add_library(cell::calibration ALIAS cell_calibration)
 
 # The procedure that makes the robot hit the ruler (plain C++ over the ProbingCell seam),
 # with its in-process-cell adapter: a library of its own so that the fit above stays free
-# of the simulator.
-add_library(cell_calibration_procedure src/calibration_procedure.cpp)
-target_include_directories(cell_calibration_procedure PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cell_calibration_procedure
-  PUBLIC cell::calibration cell::core Eigen3::Eigen
-  PRIVATE cell::evaluation cell::warnings)
-target_compile_features(cell_calibration_procedure PUBLIC cxx_std_17)
-add_library(cell::calibration_procedure ALIAS cell_calibration_procedure)
+# of the simulator. The adapter needs the simulator: not built without it.
+if(CELL_WITH_MUJOCO)
+  add_library(cell_calibration_procedure src/calibration_procedure.cpp)
+  target_include_directories(cell_calibration_procedure PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(cell_calibration_procedure
+    PUBLIC cell::calibration cell::core Eigen3::Eigen
+    PRIVATE cell::evaluation cell::warnings)
+  target_compile_features(cell_calibration_procedure PUBLIC cxx_std_17)
+  add_library(cell::calibration_procedure ALIAS cell_calibration_procedure)
+endif()

@@ -10,6 +10,7 @@ add_library(cell_control
   src/force_config.cpp
   src/follow.cpp
   src/screw.cpp)
-target_include_directories(cell_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cell_control PUBLIC cell::kinematics cell::motion cell::core cell::learning Eigen3::Eigen PRIVATE cell::warnings)
+target_include_directories(cell_control PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(cell_control PUBLIC cell::kinematics cell::motion cell::core cell::learning Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:cell::warnings>)
 add_library(cell::control ALIAS cell_control)

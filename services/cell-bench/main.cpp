@@ -68,6 +68,7 @@
 #include "cell/core/process.hpp"
 #include "cell/core/progress.hpp"
 #include "cell/dds/participant.hpp"
+#include "cell/foxglove/client.hpp"
 #include "cell/dds/task_client.hpp"
 #include "cell/dds/topics.hpp"
 #include "cellPubSubTypes.h"
@@ -81,14 +82,16 @@ namespace {
 
 const char* kUsage =
     "usage: cell-bench [options]\n"
-    "  --transports LIST     comma-separated, of default, shm, real, secure and NAME=FILE\n"
+    "  --transports LIST     comma-separated, of default, shm, real, secure, bridged and NAME=FILE\n"
     "                        (default: default,shm,real): default runs --profiles as they are; shm\n"
     "                        the same profiles over Fast DDS's shared-memory transport instead of\n"
     "                        theirs; real the default through the bcap and netft drivers against\n"
     "                        cell-sim's emulators (cell-sim-real-drivers.yaml beside --config; the\n"
     "                        arm's 8 ms cycle comes on top of the end to end, which ends at\n"
     "                        cell-motion); secure the secure profiles (DDS-Security, a PKI made by\n"
-    "                        scripts/cell-pki in OUT/pki); NAME=FILE the profiles in FILE as they\n"
+    "                        scripts/cell-pki in OUT/pki); bridged the default with cellctl bridge\n"
+    "                        running and a Foxglove client subscribed to every channel;\n"
+    "                        NAME=FILE the profiles in FILE as they\n"
     "                        are, reported as NAME (e.g. the profiles before a change)\n"
     "  --secure-profiles FILE  the secure runs' profiles (default BUILD/deploy/dds/profiles-secure.xml)\n"
     "  --samples N           answered wrench samples to collect per transport (default 10000)\n"
@@ -673,6 +676,37 @@ int run_transport(const TransportOptions& o) {
     }
   }
 
+  // a viewer watching: cellctl bridge and a client subscribed to every channel
+  std::unique_ptr<cell::ChildProcess> bridge;
+  std::unique_ptr<cell::foxglove::SubscribeAllClient> viewer;
+  if (o.name == "bridged") {
+    const std::string log = dir + "/cellctl-bridge.log";
+    bridge = std::make_unique<cell::ChildProcess>(
+        "cellctl-bridge",
+        std::vector<std::string>{o.services_dir + "/cellctl", "--domain", std::to_string(domain), "--profiles", o.profiles,
+                                 "bridge", "--port", "0", "--wait", "0"},
+        std::vector<std::string>{"FASTDDS_DEFAULT_PROFILES_FILE=" + o.profiles}, log);
+    int port = 0;
+    const int64_t until = monotonic_ns() + 10000 * kPeriodNs;
+    while (port == 0 && monotonic_ns() < until && bridge->running()) {
+      std::ifstream in(log);
+      for (std::string line; std::getline(in, line);)
+        if (line.rfind("port ", 0) == 0) port = std::atoi(line.c_str() + 5);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (port == 0) {
+      std::cerr << "cell-bench [" << o.name << "] cellctl bridge printed no port; see " << log << std::endl;
+      stop_services();
+      return 1;
+    }
+    viewer = std::make_unique<cell::foxglove::SubscribeAllClient>("ws://127.0.0.1:" + std::to_string(port));
+    // every channel of the running cell advertised and subscribed (the bridge looks every 0.5 s)
+    const int64_t subscribed_by = monotonic_ns() + 5000 * kPeriodNs;
+    while (monotonic_ns() < subscribed_by && viewer->channels() < 8) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::cerr << "cell-bench [" << o.name << "] a Foxglove client on cellctl bridge (port " << port << "), "
+              << viewer->channels() << " channels subscribed" << std::endl;
+  }
+
   // the window: tasks until enough applied commands answered a wrench
   std::unique_ptr<cell::ChildProcess> loaded;
   if (o.loaded_cyclictest && !o.cyclictest.empty())
@@ -681,6 +715,8 @@ int run_transport(const TransportOptions& o) {
   std::map<std::string, double> cpu0;
   for (auto& s : services) cpu0[s->name()] = cpu_seconds(s->pid());
   const double self0 = cpu_seconds(getpid());
+  const double bridge_cpu0 = bridge ? cpu_seconds(bridge->pid()) : 0.0;
+  const uint64_t viewer0 = viewer ? viewer->messages() : 0, viewer_bytes0 = viewer ? viewer->bytes() : 0;
   f.emplace_back("machine.loadavg_1min_at_start", loadavg_1min());
   const int64_t t0 = monotonic_ns();
   rec.on = true;
@@ -722,6 +758,15 @@ int run_transport(const TransportOptions& o) {
   std::map<std::string, double> cpu;
   for (auto& s : services) cpu[s->name()] = (cpu_seconds(s->pid()) - cpu0[s->name()]) / window;
   const double self_cpu = (cpu_seconds(getpid()) - self0) / window;
+  if (bridge) {
+    f.emplace_back("bridge.cpu_pct", 100.0 * (cpu_seconds(bridge->pid()) - bridge_cpu0) / window);
+    f.emplace_back("bridge.channels", double(viewer->channels()));
+    f.emplace_back("bridge.client_messages_per_s", double(viewer->messages() - viewer0) / window);
+    f.emplace_back("bridge.client_kbytes_per_s", double(viewer->bytes() - viewer_bytes0) / window / 1e3);
+    f.emplace_back("bridge.client_connected_at_end", viewer->connected() ? 1 : 0);
+    viewer->close();
+    bridge->stop(SIGTERM);
+  }
   f.emplace_back("machine.loadavg_1min_at_end", loadavg_1min());
   Cyclictest under_load;
   if (loaded) {
@@ -892,6 +937,12 @@ void print_table(std::ostream& out, const std::map<std::string, Figures>& runs, 
   print_row("load average (1 min) at the window's end", "machine.loadavg_1min_at_end", "", 2);
   print_row("cyclictest under the cell's load p99", "cyclictest_under_load.p99_us", "", 0);
   print_row("cyclictest under load > 1 ms late (count)", "cyclictest_under_load.late_1ms", "", 0);
+  if (runs.count("bridged")) {
+    print_row("bridge: channels a client subscribed to", "bridge.channels", "", 0);
+    print_row("bridge: messages/s to the client", "bridge.client_messages_per_s", "", 0);
+    print_row("bridge: kB/s to the client", "bridge.client_kbytes_per_s", "", 0);
+    print_row("CPU cellctl bridge [% of one core]", "bridge.cpu_pct", "", 1);
+  }
   out << std::string(50 + order.size() * 21, '-') << "\n";
   for (const char* n : {"cell-sim", "cell-sensor", "cell-motion", "cell-force"})
     print_row(std::string("CPU ") + n + " [% of one core]", std::string("cpu.") + n + "_pct", "", 1);
@@ -1060,9 +1111,9 @@ int main(int argc, char** argv) {
           const std::string name = t.substr(0, eq);
           const bool named = eq != std::string::npos && eq > 0 && eq + 1 < t.size() &&
                              name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-_") == std::string::npos;
-          if (!named && t != "default" && t != "shm" && t != "real" && t != "secure")
+          if (!named && t != "default" && t != "shm" && t != "real" && t != "secure" && t != "bridged")
             throw UsageError("--transports: unknown transport '" + t +
-                             "' (allowed: default, shm, real, secure, NAME=FILE with NAME of a-z, "
+                             "' (allowed: default, shm, real, secure, bridged, NAME=FILE with NAME of a-z, "
                              "0-9, '-', '_')");
           if (std::find(transports.begin(), transports.end(), name) != transports.end())
             throw UsageError("--transports: '" + name + "' given twice");

@@ -1,4 +1,5 @@
 #include "introspect.hpp"
+#include "wire.hpp"
 
 #include <unistd.h>
 
@@ -29,205 +30,13 @@
 #include "cell/core/periodic.hpp"
 #include "cell/core/process.hpp"
 #include "cell/introspection/bag.hpp"
+#include "cell/introspection/recording.hpp"
 #include "cell/introspection/graph.hpp"
 #include "cell/introspection/raw_type.hpp"
 
 namespace cell::cellctl {
 
 namespace {
-
-namespace fdds = eprosima::fastdds::dds;
-namespace ftypes = eprosima::fastrtps::types;
-namespace ix = cell::introspection;
-using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
-using Clock = std::chrono::steady_clock;
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-/// The flags of one command: "--name value" (or bare "--loop"), one optional positional.
-struct Flags {
-  std::string positional;
-  std::map<std::string, std::string> values;
-
-  bool has(const std::string& f) const { return values.count(f) != 0; }
-  double number(const std::string& f, double fallback, double lo, double hi) const {
-    auto it = values.find(f);
-    if (it == values.end()) return fallback;
-    double v = 0.0;
-    if (!parse_finite_number(it->second, v) || v < lo || v > hi) {
-      std::ostringstream m;
-      m << f << ": '" << it->second << "' is not a number in [" << lo << ", " << hi << "]";
-      throw UsageError(m.str());
-    }
-    return v;
-  }
-  std::vector<std::string> list(const std::string& f) const {
-    std::vector<std::string> out;
-    auto it = values.find(f);
-    if (it == values.end()) return out;
-    std::stringstream ss(it->second);
-    std::string item;
-    while (std::getline(ss, item, ','))
-      if (!item.empty()) out.push_back(item);
-    if (out.empty()) throw UsageError(f + ": expected a comma-separated list of topics");
-    return out;
-  }
-};
-
-Flags parse_flags(const IntrospectionArgs& a, const std::string& positional_name, const std::set<std::string>& with_value,
-                  const std::set<std::string>& bare = {}) {
-  Flags f;
-  for (size_t i = 0; i < a.rest.size(); ++i) {
-    const std::string& s = a.rest[i];
-    if (with_value.count(s)) {
-      if (i + 1 >= a.rest.size()) throw UsageError(a.command + ": " + s + " needs a value");
-      f.values[s] = a.rest[++i];
-    } else if (bare.count(s)) {
-      f.values[s] = "";
-    } else if (!s.empty() && s[0] == '-') {
-      throw UsageError(a.command + ": unknown option '" + s + "'");
-    } else if (!positional_name.empty() && f.positional.empty()) {
-      f.positional = s;
-    } else {
-      throw UsageError(a.command + ": unexpected argument '" + s + "'");
-    }
-  }
-  if (!positional_name.empty() && f.positional.empty()) throw UsageError(a.command + ": no " + positional_name + " given");
-  return f;
-}
-
-std::chrono::milliseconds ms(double seconds) { return std::chrono::milliseconds(static_cast<int64_t>(seconds * 1e3)); }
-
-/// Sleeps up to `d`, returns early on SIGINT/SIGTERM. False if interrupted.
-bool sleep_for(std::chrono::milliseconds d) {
-  const auto until = Clock::now() + d;
-  while (Clock::now() < until) {
-    if (stop_requested()) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return true;
-}
-
-int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
-  return static_cast<int64_t>(t.seconds()) * 1000000000LL + static_cast<int64_t>(t.nanosec());
-}
-
-std::string known_topics(const ix::Graph& g) {
-  std::string s;
-  for (const auto& [name, t] : g.topics())
-    if (t.writers > 0) s += (s.empty() ? "" : ", ") + name;
-  return s.empty() ? "none" : s;
-}
-
-/// The topic with a writer, or a usage-level error (exit 2) naming what is there.
-ix::TopicInfo find_topic(const IntrospectionArgs& a, ix::Graph& g, const std::string& topic, double wait_s) {
-  ix::TopicInfo t;
-  if (!g.wait_for_writer(topic, ms(wait_s), t)) {
-    std::ostringstream m;
-    m << "no writer of topic '" << topic << "' on domain " << a.domain << " within " << wait_s
-      << " s (topics with writers: " << known_topics(g) << ")";
-    throw UsageError(m.str());
-  }
-  // the TypeObject and TypeInformation come with the same announcement; give a late
-  // second writer a moment anyway
-  return t;
-}
-
-fdds::DataReaderQos reader_qos(bool reliable, bool transient_local, int32_t depth) {
-  fdds::DataReaderQos q;  // constructed, never from get_default_* (which overwrites overrides)
-  q.reliability().kind = reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = depth;
-  q.resource_limits().max_samples = depth;
-  q.resource_limits().max_instances = 1;
-  q.resource_limits().max_samples_per_instance = depth;
-  q.data_sharing().off();  // it may switch itself on for plain types otherwise
-  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-  return q;
-}
-
-struct Received {
-  int64_t topic_id = 0;
-  int64_t recv_ns = 0;
-  int64_t source_ns = 0;
-  std::vector<uint8_t> bytes;
-};
-
-/// Takes raw samples from its readers as they come and queues them.
-class Collector : public fdds::DataReaderListener {
- public:
-  void watch(fdds::DataReader* r, int64_t topic_id) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    ids_[r] = topic_id;
-  }
-  void on_data_available(fdds::DataReader* reader) override {
-    ix::RawSample s;
-    fdds::SampleInfo info;
-    int64_t id = 0;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      id = ids_[reader];
-    }
-    while (reader->take_next_sample(&s, &info) == ReturnCode::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      Received r;
-      r.topic_id = id;
-      r.recv_ns = to_ns(info.reception_timestamp);
-      if (r.recv_ns <= 0) r.recv_ns = realtime_ns();
-      r.source_ns = to_ns(info.source_timestamp);
-      r.bytes = std::move(s.bytes);
-      std::lock_guard<std::mutex> lock(mutex_);
-      queue_.push_back(std::move(r));
-    }
-  }
-  std::vector<Received> drain() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<Received> out;
-    out.swap(queue_);
-    return out;
-  }
-
- private:
-  std::mutex mutex_;
-  std::map<fdds::DataReader*, int64_t> ids_;
-  std::vector<Received> queue_;
-};
-
-/// Registers the pass-through type under `type_name` (once) and creates the topic.
-fdds::Topic* raw_topic(ix::Graph& g, const std::string& topic, const std::string& type_name, uint32_t max_size,
-                       ix::RawPubSubType** type_out = nullptr) {
-  auto* p = g.participant();
-  if (auto* existing = dynamic_cast<fdds::Topic*>(p->lookup_topicdescription(topic))) return existing;
-  if (!p->find_type(type_name).get()) {
-    auto* raw = new ix::RawPubSubType(type_name, max_size);
-    if (type_out) *type_out = raw;
-    fdds::TypeSupport ts(raw);
-    if (ts.register_type(p) != ReturnCode::RETCODE_OK)
-      throw ix::IntrospectionError("cannot register a pass-through type " + type_name);
-  }
-  fdds::Topic* t = p->create_topic(topic, type_name, fdds::TOPIC_QOS_DEFAULT);
-  if (!t) throw ix::IntrospectionError("cannot create topic " + topic + " of type " + type_name);
-  return t;
-}
-
-fdds::DataReader* raw_reader(ix::Graph& g, const ix::TopicInfo& t, bool mirror_qos, Collector& c, int64_t id) {
-  fdds::Topic* topic = raw_topic(g, t.name, t.type_name, 4096);
-  auto q = mirror_qos ? reader_qos(t.reliable, t.transient_local, 256) : reader_qos(false, false, 256);
-  auto* r = g.subscriber()->create_datareader(topic, q, &c, fdds::StatusMask::data_available());
-  if (!r) throw ix::IntrospectionError("cannot create a reader on " + t.name);
-  c.watch(r, id);
-  return r;
-}
-
-ix::ResolvedType resolve_or_throw(const IntrospectionArgs& a, ix::Graph& g, const ix::TopicInfo& t) {
-  g.set_builtin_types(a.builtin_types);
-  auto r = g.resolve(t, std::chrono::seconds(3));
-  if (!r.type) throw ix::IntrospectionError(r.error);
-  return r;
-}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return NAN;
@@ -405,11 +214,19 @@ int cmd_latency(const IntrospectionArgs& a) {
 // ---- record -------------------------------------------------------------------------
 
 int cmd_record(const IntrospectionArgs& a) {
-  const Flags f = parse_flags(a, "FILE", {"--topics", "--duration", "--wait"});
+  const Flags f = parse_flags(a, "FILE", {"--topics", "--duration", "--wait", "--format"});
   const auto wanted = f.list("--topics");
   const double duration = f.number("--duration", 0, 0, 1e9);  // 0: until SIGINT/SIGTERM
   const double wait_s = f.number("--wait", wanted.empty() ? 2.0 : 5.0, 0.1, 3600);
   if (access(f.positional.c_str(), F_OK) == 0) throw UsageError("record: " + f.positional + " already exists");
+  ix::RecordingFormat format = ix::format_of_name(f.positional);
+  if (f.has("--format")) {
+    try {
+      format = ix::recording_format(f.values.at("--format"));
+    } catch (const ix::BagError& e) {
+      throw UsageError(std::string("record: ") + e.what());
+    }
+  }
 
   ix::Graph g(a.domain, "cellctl-record", a.profiles);
   g.set_builtin_types(a.builtin_types);
@@ -419,14 +236,15 @@ int cmd_record(const IntrospectionArgs& a) {
   } else {
     for (const auto& name : wanted) chosen[name] = find_topic(a, g, name, wait_s);
   }
-  ix::BagWriter bag(f.positional, a.domain);
+  auto out = ix::open_recording(f.positional, format, a.domain);
   Collector c;
   std::map<std::string, int64_t> ids;
   std::vector<fdds::DataReader*> readers;
   auto* factory = ftypes::TypeObjectFactory::get_instance();
 
   auto add = [&](const ix::TopicInfo& t) {
-    ix::BagTopic bt;
+    ix::RecordedTopic rt;
+    ix::BagTopic& bt = rt.topic;
     bt.name = t.name;
     bt.type_name = t.type_name;
     bt.reliable = t.reliable;
@@ -434,21 +252,25 @@ int cmd_record(const IntrospectionArgs& a) {
     if (t.type_id) bt.type_identifier = ix::to_cdr(*t.type_id);
     if (t.type_obj) bt.type_object = ix::to_cdr(*t.type_obj);
     if (t.type_info) bt.type_information = ix::to_cdr(*t.type_info);
-    const int64_t id = bag.add_topic(bt);
-    ids[t.name] = id;
-    readers.push_back(raw_reader(g, t, true, c, id));
-    std::cerr << "recording " << t.name << " (" << t.type_name << ")" << std::endl;
-    // the type's definition and what it depends on, so that a player can announce it
-    auto rt = g.resolve(t, std::chrono::milliseconds(500));
-    if (rt.type) bag.set_type_idl(id, ix::describe(rt.type));
+    // the type's definition and what it depends on, so that a player can announce it and
+    // a reader of the file (MCAP: its schema) decode it
+    auto resolved = g.resolve(t, std::chrono::milliseconds(500));
+    if (resolved.type) {
+      bt.type_idl = ix::describe(resolved.type);
+      rt.omg_idl = ix::omg_idl(resolved.type);
+    }
     if (t.type_info) {
       for (const auto& d : t.type_info->complete().dependent_typeids()) {
         const auto& tid = d.type_id();
         if (const auto* obj = factory->get_type_object(&tid))
-          bag.add_type({factory->get_type_name(&tid), ix::to_cdr(tid), ix::to_cdr(*obj)});
+          rt.dependent.push_back({factory->get_type_name(&tid), ix::to_cdr(tid), ix::to_cdr(*obj)});
       }
     }
-    bag.commit();
+    const int64_t id = out->add_topic(rt);
+    ids[t.name] = id;
+    readers.push_back(raw_reader(g, t, true, c, id));
+    std::cerr << "recording " << t.name << " (" << t.type_name << ")"
+              << (resolved.type ? "" : ": type not resolved, recorded without its definition") << std::endl;
   };
   for (const auto& [name, t] : chosen) add(t);
 
@@ -463,17 +285,17 @@ int cmd_record(const IntrospectionArgs& a) {
         if (t.writers > 0 && !ids.count(name)) add(t);
     }
     for (auto& r : c.drain()) {
-      bag.append({r.topic_id, r.recv_ns, r.source_ns, std::move(r.bytes)});
+      out->append({r.topic_id, r.recv_ns, r.source_ns, std::move(r.bytes)});
       ++n;
     }
-    bag.commit();  // at least every ~50 ms: a killed recorder loses at most that
+    out->commit();  // at least every ~50 ms: a killed recorder loses at most that (MCAP: its open chunk)
   }
   for (auto* r : readers) g.subscriber()->delete_datareader(r);
   for (auto& r : c.drain()) {
-    bag.append({r.topic_id, r.recv_ns, r.source_ns, std::move(r.bytes)});
+    out->append({r.topic_id, r.recv_ns, r.source_ns, std::move(r.bytes)});
     ++n;
   }
-  bag.commit();
+  out->close();
   std::cerr << "recorded " << n << " samples of " << ids.size() << " topic(s) to " << f.positional << std::endl;
   return 0;
 }
@@ -486,8 +308,11 @@ int cmd_play(const IntrospectionArgs& a) {
   const double wait_s = f.number("--wait", 2.0, 0, 3600);
   const bool loop = f.has("--loop");
   const auto wanted = f.list("--topics");
-  ix::BagReader bag(f.positional);
-  auto topics = bag.topics();
+  const ix::Recording bag = ix::read_recording(f.positional);
+  if (!bag.complete)
+    std::cerr << "cellctl: " << f.positional << " ends before its summary (its recorder was stopped hard): playing its "
+              << bag.samples.size() << " samples of complete chunks" << std::endl;
+  const auto& topics = bag.topics;
   std::vector<ix::BagTopic> chosen;
   for (const auto& name : wanted) {
     auto it = std::find_if(topics.begin(), topics.end(), [&](const ix::BagTopic& t) { return t.name == name; });
@@ -499,9 +324,11 @@ int cmd_play(const IntrospectionArgs& a) {
     chosen.push_back(*it);
   }
   if (wanted.empty()) chosen = topics;
-  std::vector<int64_t> ids;
-  for (const auto& t : chosen) ids.push_back(t.id);
-  const auto samples = bag.samples(ids);
+  std::set<int64_t> ids;
+  for (const auto& t : chosen) ids.insert(t.id);
+  std::vector<ix::BagSample> samples;
+  for (const auto& s : bag.samples)
+    if (ids.count(s.topic_id)) samples.push_back(s);
   if (samples.empty()) {
     std::cerr << "cellctl: nothing to play in " << f.positional << std::endl;
     return 1;
@@ -510,7 +337,7 @@ int cmd_play(const IntrospectionArgs& a) {
   ix::Graph g(a.domain, "cellctl-play", a.profiles);
   // the recorded type descriptions, so that readers (and cellctl echo) can decode
   auto* factory = ftypes::TypeObjectFactory::get_instance();
-  for (const auto& bt : bag.types()) {
+  for (const auto& bt : bag.types) {
     ftypes::TypeIdentifier id;
     ftypes::TypeObject obj;
     if (ix::from_cdr(bt.type_identifier, id) && ix::from_cdr(bt.type_object, obj))
@@ -580,7 +407,8 @@ int cmd_play(const IntrospectionArgs& a) {
 }  // namespace
 
 bool is_introspection_command(const std::string& c) {
-  return c == "topics" || c == "echo" || c == "rate" || c == "latency" || c == "record" || c == "play";
+  return c == "topics" || c == "echo" || c == "rate" || c == "latency" || c == "record" || c == "play" ||
+         c == "bridge";
 }
 
 int run_introspection(const IntrospectionArgs& args) {
@@ -603,6 +431,7 @@ int run_introspection(const IntrospectionArgs& args) {
     if (a.command == "latency") return cmd_latency(a);
     if (a.command == "record") return cmd_record(a);
     if (a.command == "play") return cmd_play(a);
+    if (a.command == "bridge") return cmd_bridge(a);
   } catch (const UsageError& e) {
     std::cerr << "cellctl: " << e.what() << std::endl;
     return 2;

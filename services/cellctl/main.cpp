@@ -17,8 +17,10 @@
 //   cellctl echo TOPIC [--count N] [--wait S]      samples as readable text
 //   cellctl rate TOPIC [--duration S] [--wait S]   samples/s, inter-arrival statistics
 //   cellctl latency TOPIC [--duration S] [--wait S] reception - header.stamp_ns
-//   cellctl record FILE.sqlite [--topics a,b] [--duration S] [--wait S]
-//   cellctl play FILE.sqlite [--rate X] [--topics a,b] [--loop] [--wait S]
+//   cellctl record FILE.sqlite|FILE.mcap [--format sqlite|mcap] [--topics a,b] [--duration S] [--wait S]
+//   cellctl play FILE.sqlite|FILE.mcap [--rate X] [--topics a,b] [--loop] [--wait S]
+//   cellctl bridge [--port N] [--address IP] [--topics a,b] [--allow-publish]
+//       serves the topics to Foxglove and Lichtblick (Foxglove WebSocket protocol)
 //   any of them with --wire-types-only: do not preload the cell's own type objects, take
 //   every type from discovery and TypeLookup (see introspect.cpp for why they are preloaded)
 
@@ -67,8 +69,10 @@ const char* kUsage =
     "  echo TOPIC [--count N] [--wait S]\n"
     "  rate TOPIC [--duration S] [--wait S]\n"
     "  latency TOPIC [--duration S] [--wait S]\n"
-    "  record FILE.sqlite [--topics A,B,...] [--duration S] [--wait S]\n"
-    "  play FILE.sqlite [--rate X] [--topics A,B,...] [--loop] [--wait S]\n"
+    "  record FILE.sqlite|FILE.mcap [--format sqlite|mcap] [--topics A,B,...] [--duration S] [--wait S]\n"
+    "  play FILE.sqlite|FILE.mcap [--rate X] [--topics A,B,...] [--loop] [--wait S]\n"
+    "  bridge [--port N (8765; 0: any free)] [--address IP (127.0.0.1)] [--topics A,B,...]\n"
+    "         [--max-backlog-mb M (4)] [--allow-publish (clients may write cell/task/request)]\n"
     "the domain defaults to $CELL_DOMAIN or 0; with DDS-Security ($CELL_SECURITY_DIR) the identity\n"
     "defaults to $CELL_IDENTITY or operator (monitor: read only; see docs/security.md)";
 

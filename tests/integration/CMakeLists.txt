@@ -59,9 +59,20 @@ cell_integration_test(integration_cellctl
           ${cellctl_probe_dir}/cellctl_probePubSubTypes.cxx ${cellctl_probe_dir}/cellctl_probeTypeObject.cxx
   LIBS cell::dds SQLite::SQLite3 SERVICES cellctl cell-sim cell-sensor cell-motion SERIAL TIMEOUT 120)
 target_include_directories(integration_cellctl SYSTEM PRIVATE ${cellctl_probe_dir})
+# MCAP recordings judged by the reference reader from npm (tests/node/mcap_dump.mjs)
+target_compile_definitions(integration_cellctl PRIVATE CELL_NODE_CLIENTS_DIR="${PROJECT_SOURCE_DIR}/tests/node")
 # our warnings on the test itself, not on the generated probe code
 set_source_files_properties(test_cellctl.cpp PROPERTIES
   COMPILE_OPTIONS "-Wall;-Wextra;-Wpedantic;-Wshadow;-Wnon-virtual-dtor;-Wconversion;-Wno-sign-conversion")
+# cellctl bridge judged by the Foxglove WebSocket reference client from npm (tests/node,
+# installed by scripts/setup)
+find_program(CELL_NODE node REQUIRED)
+cell_integration_test(integration_foxglove_bridge SOURCES test_foxglove_bridge.cpp
+  LIBS cell::dds cell::warnings SERVICES cellctl ${cell_services} SERIAL TIMEOUT 180)
+target_compile_definitions(integration_foxglove_bridge PRIVATE
+  CELL_CELLCTL="$<TARGET_FILE:cellctl>"
+  CELL_NODE_CLIENTS_DIR="${PROJECT_SOURCE_DIR}/tests/node"
+  CELL_IDL_FILE="${PROJECT_SOURCE_DIR}/idl/cell.idl")
 # requests delivered although DDS may lose a reliable sample: clients repeat, services dedupe
 cell_integration_test(integration_request_delivery SOURCES test_request_delivery.cpp
   LIBS cell::dds cell::warnings SERVICES ${cell_services} cellctl SERIAL TIMEOUT 120)

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "cellctl_probe.h"
@@ -308,6 +309,118 @@ TEST_F(CellctlTest, KilledRecorderLeavesAReadableDatabase) {
   EXPECT_GT(std::stoi(m[1]), 200) << out;
 }
 
+/// The messages of an MCAP file as the reference reader (@mcap/core) reads them:
+/// (topic, bytes), through tests/node/mcap_dump.mjs, which also parses every schema and
+/// decodes each channel's first message with it.
+struct Dumped {
+  int code = -1;
+  std::string log;
+  std::vector<std::pair<std::string, std::vector<uint8_t>>> messages;
+};
+Dumped mcap_dump(const std::string& file, bool truncated) {
+  Dumped d;
+  const std::string out = file + ".tsv", log = file + ".dump.log";
+  const std::string cmd = "node " + std::string(CELL_NODE_CLIENTS_DIR) + "/mcap_dump.mjs " + file + " " + out +
+                          (truncated ? " --truncated" : "") + " > " + log + " 2>&1";
+  const int st = std::system(cmd.c_str());
+  d.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream l(log);
+  d.log.assign(std::istreambuf_iterator<char>(l), {});
+  std::ifstream in(out);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, '\t');) f.push_back(c);
+    if (f.size() != 4) continue;
+    std::vector<uint8_t> bytes;
+    for (size_t i = 0; i + 1 < f[3].size(); i += 2) bytes.push_back(static_cast<uint8_t>(std::stoi(f[3].substr(i, 2), nullptr, 16)));
+    d.messages.emplace_back(f[0], bytes);
+  }
+  return d;
+}
+
+// Known samples -> MCAP -> the reference reader reads exactly their bytes; played from the
+// MCAP file into a SQLite recorder, the same bytes again.
+TEST_F(CellctlTest, McapRecordingReadsBackByteIdenticalInTheReferenceReaderAndPlaysBack) {
+  const std::string file = log_dir() + "/run.mcap", second = log_dir() + "/replayed.sqlite";
+  constexpr int kSamples = 200;
+  std::vector<std::vector<uint8_t>> sent;
+  {
+    cell::dds::Participant participant(domain_, "test-publisher");
+    cell::dds::Writer<msg::WrenchPubSubType> writer(participant, topics::kWrench, qos::kStatusWriter);
+    const auto rec = spawn_cellctl(domain_, {"record", file, "--topics", topics::kWrench, "--wait", "20"},
+                                   log_dir() + "/record.log");
+    const auto until = std::chrono::steady_clock::now() + 20s;
+    while (writer.matched() == 0 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
+    ASSERT_GT(writer.matched(), 0) << "recorder did not match";
+    std::this_thread::sleep_for(300ms);
+    for (int i = 1; i <= kSamples; ++i) {
+      msg::Wrench w;
+      w.header().seq(static_cast<uint64_t>(i));
+      w.header().stamp_ns(realtime_ns());
+      w.force({0.25 * i, 1.0 / i, -50.0 - i});
+      w.flags(static_cast<uint32_t>(i % 4));
+      sent.push_back(serialized<msg::WrenchPubSubType>(w));
+      ASSERT_TRUE(writer.write(w));
+      std::this_thread::sleep_for(2ms);
+    }
+    ASSERT_TRUE(writer.wait_acknowledged(5000ms));
+    rec->signal(SIGTERM);
+    ASSERT_EQ(wait_exit(*rec, 10s), 0);
+  }
+  const Dumped d = mcap_dump(file, false);
+  ASSERT_EQ(d.code, 0) << d.log;
+  ASSERT_EQ(d.messages.size(), sent.size()) << d.log;
+  for (size_t i = 0; i < sent.size(); ++i) {
+    EXPECT_EQ(d.messages[i].first, topics::kWrench);
+    ASSERT_EQ(d.messages[i].second, sent[i]) << "message " << i;
+  }
+
+  const auto rec2 = spawn_cellctl(domain_, {"record", second, "--topics", topics::kWrench, "--wait", "30"},
+                                  log_dir() + "/record2.log");
+  const CtlResult play = cellctl(domain_, "play " + file + " --wait 20 --rate 2");
+  EXPECT_EQ(play.code, 0) << play.out;
+  std::this_thread::sleep_for(500ms);
+  rec2->signal(SIGTERM);
+  ASSERT_EQ(wait_exit(*rec2, 10s), 0);
+  const auto replayed = blobs(second, topics::kWrench);
+  ASSERT_EQ(replayed.size(), sent.size()) << play.out;
+  for (size_t i = 0; i < sent.size(); ++i) ASSERT_EQ(replayed[i], sent[i]) << "sample " << i;
+}
+
+// Every topic of a running cell in one MCAP file: each schema (the type's OMG IDL, read from
+// the wire) parses and decodes its channel's messages in the reference decoder.
+TEST_F(CellctlTest, McapRecordingOfTheCellHasASchemaForEveryTopic) {
+  start_cell();
+  const std::string file = log_dir() + "/cell.mcap";
+  const CtlResult r = cellctl(domain_, "record " + file + " --duration 2 --wait 3");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const Dumped d = mcap_dump(file, false);
+  ASSERT_EQ(d.code, 0) << d.log;
+  std::set<std::string> seen;
+  for (const auto& m : d.messages) seen.insert(m.first);
+  for (const char* t : {topics::kWrench, topics::kRobotState, topics::kSimRawWrench, topics::kSimJointState})
+    EXPECT_TRUE(seen.count(t)) << t << " not in the recording: " << d.log << r.out;
+  EXPECT_GT(d.messages.size(), 2000u) << d.log;
+}
+
+TEST_F(CellctlTest, KilledMcapRecorderLeavesAFileReadableUpToItsLastChunk) {
+  start_cell();
+  const std::string file = log_dir() + "/killed.mcap";
+  const auto rec = spawn_cellctl(domain_, {"record", file, "--topics", "cell/sensor/wrench,cell/sim/ft_raw"},
+                                 log_dir() + "/record.log");
+  std::this_thread::sleep_for(4s);
+  ASSERT_TRUE(WIFSIGNALED(rec->stop(SIGKILL)));
+  const Dumped d = mcap_dump(file, true);
+  ASSERT_EQ(d.code, 0) << d.log;
+  // about 2 kHz, chunks closed at least every second: all but the last second or so
+  EXPECT_GT(d.messages.size(), 1000u) << d.log;
+  // cellctl plays what is there and says the file was cut off
+  const CtlResult play = cellctl(domain_, "play " + file + " --wait 0 --rate 50");
+  EXPECT_EQ(play.code, 0) << play.out;
+  EXPECT_NE(play.out.find("ends before its summary"), std::string::npos) << play.out;
+}
+
 TEST_F(CellctlTest, BadUsageExitsWith2) {
   const std::string missing = log_dir() + "/missing.sqlite";
   for (const std::string& args :
@@ -315,6 +428,7 @@ TEST_F(CellctlTest, BadUsageExitsWith2) {
         std::string("rate cell/sensor/wrench --bogus 1"), std::string("rate no/such/topic --wait 0.5"),
         std::string("latency no/such/topic --wait 0.5"), std::string("topics --wait -1"),
         std::string("record"), std::string("record x.sqlite --topics no/such/topic --wait 0.5"),
+        "record " + log_dir() + "/x.mcap --format parquet",
         "play " + missing, std::string("play"), "play " + missing + " --rate 0", std::string("bogus-command")}) {
     const CtlResult r = cellctl(domain_, args);
     EXPECT_EQ(r.code, 2) << "cellctl " << args << ":\n" << r.out;

@@ -32,3 +32,21 @@ cell_unit_test(unit_netft          drivers/test_netft.cpp              cell::dri
 target_compile_definitions(unit_netft PRIVATE CELL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config")
 cell_unit_test(unit_bcap_codec     drivers/test_bcap_codec.cpp         cell::device_protocols)
 cell_unit_test(unit_dds_convert     dds/test_convert.cpp                cell::dds_convert cell::dds)
+
+# MCAP (common/mcap): the writer and reader, and their files judged by the reference MCAP
+# reader from npm (tests/node, installed by scripts/setup)
+cell_unit_test(unit_mcap            mcap/test_mcap.cpp                  cell::mcap)
+add_executable(mcap_fixture_writer mcap/mcap_fixture_writer.cpp)
+target_link_libraries(mcap_fixture_writer PRIVATE cell::mcap cell::warnings)
+find_program(CELL_NODE node REQUIRED)
+set(cell_mcap_check ${PROJECT_SOURCE_DIR}/tests/node/mcap_check.mjs)
+add_test(NAME unit_mcap_reference_reader_complete
+         COMMAND /bin/sh -c "\"$0\" \"$1\" && exec \"$2\" \"$3\" \"$1\" \"$1.expected.json\""
+                 $<TARGET_FILE:mcap_fixture_writer> ${CMAKE_CURRENT_BINARY_DIR}/mcap_complete.mcap
+                 ${CELL_NODE} ${cell_mcap_check})
+add_test(NAME unit_mcap_reference_reader_killed
+         COMMAND /bin/sh -c "\"$0\" \"$1\" --kill-after-chunks 37; s=$?; [ $s -eq 137 ] || { echo \"mcap_fixture_writer ended with status $s, not killed (137)\"; exit 1; }; exec \"$2\" \"$3\" \"$1\" \"$1.expected.json\" --truncated"
+                 $<TARGET_FILE:mcap_fixture_writer> ${CMAKE_CURRENT_BINARY_DIR}/mcap_killed.mcap
+                 ${CELL_NODE} ${cell_mcap_check})
+set_tests_properties(unit_mcap_reference_reader_complete unit_mcap_reference_reader_killed
+                     PROPERTIES LABELS unit TIMEOUT 60)

@@ -10,6 +10,9 @@
 #include <cstdio>
 #include <set>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cell/introspection/graph.hpp"
 
@@ -156,16 +159,25 @@ const char* primitive_name(TypeKind k) {
   }
 }
 
-/// IDL spelling of `t` (a member's type); definitions of named types go to `defs` first.
-std::string spell(const DynamicType_ptr& t0, std::ostream& defs, std::set<std::string>& done);
+/// A named type's definition: "struct" or "enum", its scoped name, its body ("{ ... };").
+struct Definition {
+  std::string keyword, name, body;
+};
 
-void define(const DynamicType_ptr& t, std::ostream& defs, std::set<std::string>& done) {
+/// IDL spelling of `t` (a member's type); definitions of named types go to `defs` first,
+/// so that `defs` lists each type after the types it uses.
+std::string spell(const DynamicType_ptr& t0, std::vector<Definition>& defs, std::set<std::string>& done);
+
+void define(const DynamicType_ptr& t, std::vector<Definition>& defs, std::set<std::string>& done) {
   if (!done.insert(t->get_name()).second) return;
   std::map<MemberId, ftypes::DynamicTypeMember*> members;
   t->get_all_members(members);
   std::ostringstream body;
+  Definition d;
+  d.name = t->get_name();
   if (t->get_kind() == ftypes::TK_ENUM) {
-    body << "enum " << t->get_name() << " {";
+    d.keyword = "enum";
+    body << "{";
     bool first = true;
     for (const auto& [id, m] : members) {
       body << (first ? " " : ", ") << m->get_name();
@@ -173,7 +185,8 @@ void define(const DynamicType_ptr& t, std::ostream& defs, std::set<std::string>&
     }
     body << " };\n";
   } else {
-    body << "struct " << t->get_name() << " {\n";
+    d.keyword = "struct";
+    body << "{\n";
     for (const auto& [id, m] : members) {
       const std::string ty = spell(m->get_descriptor()->get_type(), defs, done);
       // arrays: the bounds follow the member name
@@ -183,10 +196,11 @@ void define(const DynamicType_ptr& t, std::ostream& defs, std::set<std::string>&
     }
     body << "};\n";
   }
-  defs << body.str();
+  d.body = body.str();
+  defs.push_back(std::move(d));
 }
 
-std::string spell(const DynamicType_ptr& t0, std::ostream& defs, std::set<std::string>& done) {
+std::string spell(const DynamicType_ptr& t0, std::vector<Definition>& defs, std::set<std::string>& done) {
   const DynamicType_ptr t = base_of(t0);
   if (!t) return "?";
   const TypeKind k = t->get_kind();
@@ -219,6 +233,21 @@ std::string spell(const DynamicType_ptr& t0, std::ostream& defs, std::set<std::s
   }
 }
 
+std::vector<Definition> definitions(const DynamicType_ptr& type) {
+  std::vector<Definition> defs;
+  std::set<std::string> done;
+  spell(type, defs, done);
+  return defs;
+}
+
+/// "a::b::C" -> {"a", "b"} and "C"
+std::pair<std::vector<std::string>, std::string> split_scope(const std::string& name) {
+  std::vector<std::string> parts;
+  size_t from = 0;
+  for (size_t at; (at = name.find("::", from)) != std::string::npos; from = at + 2) parts.push_back(name.substr(from, at - from));
+  return {parts, name.substr(from)};
+}
+
 }  // namespace
 
 std::string to_text(DynamicData* data, const DynamicType_ptr& type) {
@@ -228,10 +257,38 @@ std::string to_text(DynamicData* data, const DynamicType_ptr& type) {
 }
 
 std::string describe(const DynamicType_ptr& type) {
-  std::ostringstream defs;
-  std::set<std::string> done;
-  spell(type, defs, done);
-  return defs.str();
+  std::string out;
+  for (const auto& d : definitions(type)) out += d.keyword + " " + d.name + " " + d.body;
+  return out;
+}
+
+std::string omg_idl(const DynamicType_ptr& type) {
+  // consecutive definitions of one scope share its module blocks; a scope met again is
+  // reopened (legal IDL), which keeps every type after the types it uses
+  std::string out;
+  std::vector<std::string> open;
+  auto close_all = [&] {
+    for (size_t i = open.size(); i-- > 0;) out += std::string(i * 2, ' ') + "};\n";
+    open.clear();
+  };
+  for (const auto& d : definitions(type)) {
+    auto [scope, local] = split_scope(d.name);
+    if (scope != open) {
+      close_all();
+      for (size_t i = 0; i < scope.size(); ++i) out += std::string(i * 2, ' ') + "module " + scope[i] + " {\n";
+      open = scope;
+    }
+    const std::string indent(open.size() * 2, ' ');
+    std::string body = d.body;
+    // indent the body's lines to the module depth
+    std::string indented;
+    size_t from = 0;
+    for (size_t nl; (nl = body.find('\n', from)) != std::string::npos; from = nl + 1)
+      indented += (from == 0 ? "" : indent) + body.substr(from, nl + 1 - from);
+    out += indent + d.keyword + " " + local + " " + indented;
+  }
+  close_all();
+  return out;
 }
 
 bool read_integer(DynamicData* data, const DynamicType_ptr& type, const std::string& path, int64_t& out) {

@@ -2,6 +2,8 @@
 // Builds a driver from configuration: `driver: sim | netft` for the sensor (netft.hpp),
 // `driver: sim | bcap` for the arm (bcap.hpp). Links every driver, the simulated ones (DDS)
 // included: the services link this, a program that wants one real driver links cell::drivers.
+// A build without the simulator (CELL_WITH_MUJOCO=OFF) has the real drivers only: there,
+// `driver: sim` throws a ConfigError naming the field and saying so.
 
 #include <memory>
 

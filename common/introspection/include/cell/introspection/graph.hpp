@@ -116,6 +116,9 @@ class Graph : private fdds::DomainParticipantListener {
 std::string to_text(ftypes::DynamicData* data, const ftypes::DynamicType_ptr& type);
 /// An IDL-like description of a type (for recordings and `cellctl topics --types`).
 std::string describe(const ftypes::DynamicType_ptr& type);
+/// OMG IDL 4 text defining `type` and every type it uses, in their modules, each after the
+/// types it uses: the `omgidl` schema of Foxglove and MCAP (schema name: the type's name).
+std::string omg_idl(const ftypes::DynamicType_ptr& type);
 /// Reads the integer field at `path` ("header.stamp_ns"). False if there is none.
 bool read_integer(ftypes::DynamicData* data, const ftypes::DynamicType_ptr& type, const std::string& path,
                   int64_t& out);

@@ -1,0 +1,424 @@
+#include "cell/foxglove/server.hpp"
+
+#include <nlohmann/json.hpp>
+#include <websocketpp/config/asio_no_tls.hpp>
+#include <websocketpp/server.hpp>
+
+#include <cstring>
+#include <iostream>
+#include <sstream>
+
+namespace cell::foxglove {
+
+namespace {
+
+using WsServer = websocketpp::server<websocketpp::config::asio>;
+using Hdl = websocketpp::connection_hdl;
+using json = nlohmann::json;
+
+constexpr const char* kSubprotocol = "foxglove.websocket.v1";
+constexpr uint8_t kMessageData = 1;  // server binary opcode, and the client's
+constexpr size_t kMaxClientText = 1u << 20;
+
+enum class Level { info = 0, warning = 1, error = 2 };
+
+struct ClientChannel {
+  std::string topic, encoding, schema_name;
+};
+
+struct Client {
+  std::string name;
+  std::map<uint32_t, uint32_t> sub_by_channel;  // channel id -> subscription id
+  std::map<uint32_t, uint32_t> channel_by_sub;
+  std::map<uint32_t, ClientChannel> advertised;  // the client's channel id -> channel
+  bool closing = false;
+};
+
+void put_le(uint8_t* p, uint64_t v, int bytes) {
+  for (int i = 0; i < bytes; ++i) p[i] = static_cast<uint8_t>(v >> (8 * i));
+}
+
+uint32_t get_le32(const uint8_t* p) {
+  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
+}
+
+json channel_json(const Channel& c) {
+  return json{{"id", c.id},           {"topic", c.topic},   {"encoding", c.encoding}, {"schemaName", c.schema_name},
+              {"schema", c.schema}, {"schemaEncoding", c.schema_encoding}};
+}
+
+std::string join(const std::set<std::string>& s) {
+  std::string out;
+  for (const auto& x : s) out += (out.empty() ? "" : ", ") + x;
+  return out;
+}
+
+}  // namespace
+
+struct Server::Impl {
+  ServerOptions options;
+  ClientMessageHandler on_client_message;
+  WsServer ws;
+  std::thread thread;
+  std::atomic<bool> running{false};
+  bool stopping = false;  // the server's thread only
+
+  // shared with callers' threads
+  mutable std::mutex mutex;
+  std::map<uint32_t, Channel> channels;
+  std::map<uint32_t, int> subscribers;  // channel id -> subscriptions over all clients
+  std::map<uint32_t, std::shared_ptr<std::vector<uint8_t>>> last;  // keep_last channels' latest frame
+  uint32_t next_channel = 1;
+  std::atomic<size_t> pending{0};
+  std::atomic<uint64_t> connected{0}, dropped{0}, sent{0}, samples_dropped{0}, accepted{0}, refused{0};
+  std::atomic<size_t> client_count{0};
+
+  // the server's thread only
+  std::map<Hdl, Client, std::owner_less<Hdl>> clients;
+
+  void send_text(Hdl h, const json& j) {
+    websocketpp::lib::error_code ec;
+    ws.send(h, j.dump(), websocketpp::frame::opcode::text, ec);
+  }
+  void status(Hdl h, Level level, const std::string& message) {
+    send_text(h, json{{"op", "status"}, {"level", static_cast<int>(level)}, {"message", message}});
+  }
+
+  void on_open(Hdl h) {
+    websocketpp::lib::error_code ec;
+    auto con = ws.get_con_from_hdl(h, ec);
+    Client c;
+    if (con) c.name = con->get_remote_endpoint();
+    clients[h] = c;
+    ++connected;
+    client_count = clients.size();
+    json caps = json::array();
+    if (!options.publishable_topics.empty()) caps.push_back("clientPublish");
+    send_text(h, json{{"op", "serverInfo"},
+                      {"name", options.name},
+                      {"capabilities", caps},
+                      {"supportedEncodings", json::array({"cdr"})},
+                      {"metadata", json::object()},
+                      {"sessionId", std::to_string(std::chrono::system_clock::now().time_since_epoch().count())}});
+    json list = json::array();
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      for (const auto& [id, ch] : channels) list.push_back(channel_json(ch));
+    }
+    if (!list.empty()) send_text(h, json{{"op", "advertise"}, {"channels", list}});
+  }
+
+  void forget(Hdl h) {
+    auto it = clients.find(h);
+    if (it == clients.end()) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      for (const auto& [channel, sub] : it->second.sub_by_channel)
+        if (--subscribers[channel] <= 0) subscribers.erase(channel);
+    }
+    clients.erase(it);
+    client_count = clients.size();
+    if (stopping && clients.empty()) ws.stop();
+  }
+
+  void unsubscribe(Client& c, uint32_t sub) {
+    auto it = c.channel_by_sub.find(sub);
+    if (it == c.channel_by_sub.end()) return;
+    const uint32_t channel = it->second;
+    c.channel_by_sub.erase(it);
+    c.sub_by_channel.erase(channel);
+    std::lock_guard<std::mutex> lock(mutex);
+    if (--subscribers[channel] <= 0) subscribers.erase(channel);
+  }
+
+  void on_text(Hdl h, Client& c, const std::string& text) {
+    if (text.size() > kMaxClientText) {
+      status(h, Level::error, "message of " + std::to_string(text.size()) + " bytes refused (at most " +
+                                  std::to_string(kMaxClientText) + ")");
+      return;
+    }
+    json m;
+    try {
+      m = json::parse(text);
+    } catch (const json::exception& e) {
+      status(h, Level::error, std::string("not JSON: ") + e.what());
+      return;
+    }
+    try {
+      const std::string op = m.at("op").get<std::string>();
+      if (op == "subscribe") {
+        for (const auto& s : m.at("subscriptions")) {
+          const auto sub = s.at("id").get<uint32_t>();
+          const auto channel = s.at("channelId").get<uint32_t>();
+          bool known = false;
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            known = channels.count(channel) != 0;
+          }
+          if (!known) {
+            status(h, Level::error, "subscribe: no channel " + std::to_string(channel));
+          } else if (c.channel_by_sub.count(sub)) {
+            status(h, Level::error, "subscribe: subscription id " + std::to_string(sub) + " is in use");
+          } else if (c.sub_by_channel.count(channel)) {
+            status(h, Level::error, "subscribe: channel " + std::to_string(channel) + " is already subscribed");
+          } else {
+            c.sub_by_channel[channel] = sub;
+            c.channel_by_sub[sub] = channel;
+            std::shared_ptr<std::vector<uint8_t>> latest;
+            {
+              std::lock_guard<std::mutex> lock(mutex);
+              ++subscribers[channel];
+              auto l = last.find(channel);
+              if (l != last.end()) latest = l->second;
+            }
+            if (latest) {
+              std::vector<uint8_t> frame = *latest;
+              put_le(frame.data() + 1, sub, 4);
+              websocketpp::lib::error_code ec;
+              ws.send(h, frame.data(), frame.size(), websocketpp::frame::opcode::binary, ec);
+              if (!ec) ++sent;
+            }
+          }
+        }
+      } else if (op == "unsubscribe") {
+        for (const auto& s : m.at("subscriptionIds")) unsubscribe(c, s.get<uint32_t>());
+      } else if (op == "advertise") {
+        if (options.publishable_topics.empty()) {
+          status(h, Level::error, "advertise: this bridge does not take messages from clients (it was started without "
+                                  "--allow-publish)");
+          return;
+        }
+        for (const auto& ch : m.at("channels")) {
+          const auto id = ch.at("id").get<uint32_t>();
+          ClientChannel cc{ch.at("topic").get<std::string>(), ch.at("encoding").get<std::string>(),
+                           ch.value("schemaName", std::string())};
+          if (!options.publishable_topics.count(cc.topic)) {
+            status(h, Level::error, "advertise: clients may not publish on '" + cc.topic +
+                                        "' (allowed: " + join(options.publishable_topics) + ")");
+            continue;
+          }
+          c.advertised[id] = cc;
+        }
+      } else if (op == "unadvertise") {
+        for (const auto& id : m.at("channelIds")) c.advertised.erase(id.get<uint32_t>());
+      } else {
+        status(h, Level::warning, "operation '" + op + "' is not supported by this server");
+      }
+    } catch (const json::exception& e) {
+      status(h, Level::error, std::string("malformed message: ") + e.what());
+    }
+  }
+
+  void on_binary(Hdl h, Client& c, const std::string& payload) {
+    const auto* p = reinterpret_cast<const uint8_t*>(payload.data());
+    if (payload.size() < 5 || p[0] != kMessageData) {
+      status(h, Level::error, "binary message: expected opcode 1 (message data) and a channel id");
+      ++refused;
+      return;
+    }
+    const uint32_t id = get_le32(p + 1);
+    auto it = c.advertised.find(id);
+    if (it == c.advertised.end()) {
+      status(h, Level::error, "message on channel " + std::to_string(id) + ", which this client did not advertise");
+      ++refused;
+      return;
+    }
+    std::string why = "this bridge takes no messages from clients";
+    if (on_client_message)
+      why = on_client_message({it->second.topic, it->second.encoding, it->second.schema_name, p + 5, payload.size() - 5});
+    if (why.empty()) {
+      ++accepted;
+    } else {
+      ++refused;
+      status(h, Level::error, it->second.topic + ": " + why);
+    }
+  }
+
+  void on_message(Hdl h, WsServer::message_ptr msg) {
+    auto it = clients.find(h);
+    if (it == clients.end() || it->second.closing) return;
+    if (msg->get_opcode() == websocketpp::frame::opcode::text) on_text(h, it->second, msg->get_payload());
+    else on_binary(h, it->second, msg->get_payload());
+  }
+
+  void deliver(uint32_t channel, std::vector<uint8_t>& frame) {
+    for (auto& [h, c] : clients) {
+      if (c.closing) continue;
+      auto s = c.sub_by_channel.find(channel);
+      if (s == c.sub_by_channel.end()) continue;
+      websocketpp::lib::error_code ec;
+      auto con = ws.get_con_from_hdl(h, ec);
+      if (!con) continue;
+      if (con->get_buffered_amount() > options.max_client_backlog_bytes) {
+        // a slow or stuck client: drop it rather than queue without bound
+        c.closing = true;
+        ++dropped;
+        std::cerr << "cellctl bridge: dropping client " << c.name << ": more than " << options.max_client_backlog_bytes
+                  << " bytes unsent" << std::endl;
+        con->close(websocketpp::close::status::policy_violation, "too slow: backlog over the bound");
+        continue;
+      }
+      put_le(frame.data() + 1, s->second, 4);
+      ws.send(h, frame.data(), frame.size(), websocketpp::frame::opcode::binary, ec);
+      if (!ec) ++sent;
+    }
+  }
+};
+
+Server::Server(ServerOptions options, ClientMessageHandler on_client_message) : impl_(std::make_unique<Impl>()) {
+  impl_->options = std::move(options);
+  impl_->on_client_message = std::move(on_client_message);
+  // here, not in start(): channels may be added before the server starts
+  impl_->ws.init_asio();
+}
+
+Server::~Server() { stop(); }
+
+void Server::start() {
+  Impl& d = *impl_;
+  d.ws.clear_access_channels(websocketpp::log::alevel::all);
+  d.ws.clear_error_channels(websocketpp::log::elevel::all);
+  d.ws.set_error_channels(websocketpp::log::elevel::fatal);
+  d.ws.set_reuse_addr(true);
+  d.ws.set_max_message_size(kMaxClientText);
+  d.ws.set_validate_handler([&d](Hdl h) {
+    websocketpp::lib::error_code ec;
+    auto con = d.ws.get_con_from_hdl(h, ec);
+    if (!con) return false;
+    for (const auto& p : con->get_requested_subprotocols()) {
+      if (p == kSubprotocol) {
+        con->select_subprotocol(p, ec);
+        return !ec;
+      }
+    }
+    con->set_status(websocketpp::http::status_code::bad_request);
+    con->set_body(std::string("this server speaks the WebSocket subprotocol ") + kSubprotocol + "\n");
+    return false;
+  });
+  d.ws.set_open_handler([&d](Hdl h) { d.on_open(h); });
+  d.ws.set_close_handler([&d](Hdl h) { d.forget(h); });
+  d.ws.set_fail_handler([&d](Hdl h) { d.forget(h); });
+  d.ws.set_message_handler([&d](Hdl h, WsServer::message_ptr m) { d.on_message(h, m); });
+
+  websocketpp::lib::error_code ec;
+  boost::system::error_code bec;
+  const auto address = boost::asio::ip::make_address(d.options.address, bec);
+  if (bec) throw ServerError("bridge: '" + d.options.address + "' is not an IP address (" + bec.message() + ")");
+  d.ws.listen(boost::asio::ip::tcp::endpoint(address, d.options.port), ec);
+  if (ec)
+    throw ServerError("bridge: cannot listen on " + d.options.address + ":" + std::to_string(d.options.port) + " (" +
+                      ec.message() + ")");
+  d.ws.start_accept(ec);
+  if (ec) throw ServerError("bridge: cannot accept connections (" + ec.message() + ")");
+  boost::system::error_code endpoint_ec;
+  port_ = d.ws.get_local_endpoint(endpoint_ec).port();
+  d.running = true;
+  d.thread = std::thread([&d] {
+    try {
+      d.ws.run();
+    } catch (const std::exception& e) {
+      std::cerr << "cellctl bridge: the server's thread ended: " << e.what() << std::endl;
+    }
+  });
+}
+
+void Server::stop() {
+  Impl& d = *impl_;
+  if (!d.running) return;
+  d.running = false;
+  boost::asio::post(d.ws.get_io_service(), [&d] {
+    websocketpp::lib::error_code ec;
+    d.stopping = true;
+    d.ws.stop_listening(ec);
+    if (d.clients.empty()) d.ws.stop();
+    for (auto& [h, c] : d.clients) d.ws.close(h, websocketpp::close::status::going_away, "bridge stopping", ec);
+  });
+  // clients that do not answer the close in time are cut
+  boost::asio::steady_timer timer(d.ws.get_io_service(), std::chrono::seconds(1));
+  timer.async_wait([&d](const boost::system::error_code&) { d.ws.stop(); });
+  if (d.thread.joinable()) d.thread.join();
+}
+
+uint32_t Server::add_channel(Channel channel) {
+  Impl& d = *impl_;
+  {
+    std::lock_guard<std::mutex> lock(d.mutex);
+    channel.id = d.next_channel++;
+    d.channels[channel.id] = channel;
+  }
+  boost::asio::post(d.ws.get_io_service(), [&d, channel] {
+    const json msg{{"op", "advertise"}, {"channels", json::array({channel_json(channel)})}};
+    for (auto& [h, c] : d.clients)
+      if (!c.closing) d.send_text(h, msg);
+  });
+  return channel.id;
+}
+
+void Server::remove_channel(uint32_t id) {
+  Impl& d = *impl_;
+  {
+    std::lock_guard<std::mutex> lock(d.mutex);
+    d.channels.erase(id);
+    d.last.erase(id);
+  }
+  boost::asio::post(d.ws.get_io_service(), [&d, id] {
+    for (auto& [h, c] : d.clients) {
+      auto s = c.sub_by_channel.find(id);
+      if (s != c.sub_by_channel.end()) d.unsubscribe(c, s->second);
+      if (!c.closing) d.send_text(h, json{{"op", "unadvertise"}, {"channelIds", json::array({id})}});
+    }
+  });
+}
+
+bool Server::has_subscribers(uint32_t channel_id) const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->subscribers.count(channel_id) != 0;
+}
+
+void Server::publish(uint32_t channel_id, uint64_t timestamp_ns, const uint8_t* data, size_t size) {
+  Impl& d = *impl_;
+  if (!d.running) return;
+  const size_t frame_size = 1 + 4 + 8 + size;
+  bool subscribed = false;
+  {
+    std::lock_guard<std::mutex> lock(d.mutex);
+    subscribed = d.subscribers.count(channel_id) != 0;
+    auto ch = d.channels.find(channel_id);
+    if (ch != d.channels.end() && ch->second.keep_last) {
+      auto frame = std::make_shared<std::vector<uint8_t>>(frame_size);
+      (*frame)[0] = kMessageData;
+      put_le(frame->data() + 5, timestamp_ns, 8);
+      if (size) std::memcpy(frame->data() + 13, data, size);
+      d.last[channel_id] = frame;
+    }
+  }
+  if (!subscribed) return;
+  if (d.pending.fetch_add(frame_size) + frame_size > d.options.max_pending_bytes) {
+    d.pending -= frame_size;
+    ++d.samples_dropped;
+    return;
+  }
+  auto frame = std::make_shared<std::vector<uint8_t>>(frame_size);
+  (*frame)[0] = kMessageData;
+  put_le(frame->data() + 5, timestamp_ns, 8);
+  if (size) std::memcpy(frame->data() + 13, data, size);
+  boost::asio::post(d.ws.get_io_service(), [&d, channel_id, frame] {
+    d.pending -= frame->size();
+    d.deliver(channel_id, *frame);
+  });
+}
+
+ServerStats Server::stats() const {
+  const Impl& d = *impl_;
+  ServerStats s;
+  s.clients_connected = d.connected;
+  s.clients_dropped = d.dropped;
+  s.messages_sent = d.sent;
+  s.samples_dropped = d.samples_dropped;
+  s.client_messages = d.accepted;
+  s.client_messages_refused = d.refused;
+  s.clients = d.client_count;
+  return s;
+}
+
+}  // namespace cell::foxglove

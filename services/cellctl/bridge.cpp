@@ -1,0 +1,201 @@
+// cellctl bridge: the cell's topics for Foxglove and Lichtblick, over the Foxglove
+// WebSocket protocol (common/foxglove). Each topic with a writer becomes a channel whose
+// schema is its type's OMG IDL, resolved from the wire; its samples are forwarded as the
+// CDR bytes DDS delivered. Clients may publish on cell/task/request only with
+// --allow-publish, and only what decodes as a TaskRequest is written.
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastrtps/types/TypeObjectFactory.h>
+
+#include <cstring>
+#include <iostream>
+#include <thread>
+
+#include "cell/core/periodic.hpp"
+#include "cell/core/process.hpp"
+#include "cell/dds/topics.hpp"
+#include "cell/foxglove/server.hpp"
+#include "cellPubSubTypes.h"
+#include "wire.hpp"
+
+namespace cell::cellctl {
+
+namespace {
+
+namespace fox = cell::foxglove;
+
+/// Forwards each raw sample of its readers to the server's channel of that reader.
+class Forwarder : public fdds::DataReaderListener {
+ public:
+  explicit Forwarder(fox::Server& server) : server_(server) {}
+  void bind(fdds::DataReader* r, uint32_t channel) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    channels_[r] = channel;
+  }
+  void on_data_available(fdds::DataReader* reader) override {
+    uint32_t channel = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = channels_.find(reader);
+      if (it == channels_.end()) return;
+      channel = it->second;
+    }
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == ReturnCode::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      int64_t t = to_ns(info.reception_timestamp);
+      if (t <= 0) t = realtime_ns();
+      server_.publish(channel, static_cast<uint64_t>(t), sample_.bytes.data(), sample_.bytes.size());
+    }
+  }
+
+ private:
+  fox::Server& server_;
+  std::mutex mutex_;
+  std::map<fdds::DataReader*, uint32_t> channels_;
+  ix::RawSample sample_;  // DDS calls one reader's listener at a time
+};
+
+/// The client-published task requests: checked to decode as a TaskRequest, then written
+/// unchanged.
+class RequestRelay {
+ public:
+  explicit RequestRelay(ix::Graph& g) : g_(g) {
+    const std::string type_name = "cell::msg::TaskRequest";
+    ix::RawPubSubType* raw = nullptr;
+    fdds::Topic* topic = raw_topic(g, topics::kTaskRequest, type_name, 4096, &raw);
+    // announce the type's description, as the cell's own writers do, so that tools decode it
+    auto* factory = ftypes::TypeObjectFactory::get_instance();
+    const auto* id = factory->get_type_identifier(type_name, true);
+    const auto* obj = factory->get_type_object(type_name, true);
+    if (raw && id && obj) {
+      raw->type_identifier(fdds::TypeIdV1(*id));
+      raw->type_object(fdds::TypeObjectV1(*obj));
+    }
+    writer_ = g.publisher()->create_datawriter_with_profile(topic, qos::kRequestWriter);
+    if (!writer_)
+      throw ix::IntrospectionError(std::string("cannot create a writer on ") + topics::kTaskRequest +
+                                   " with the profile " + qos::kRequestWriter);
+  }
+  ~RequestRelay() { g_.publisher()->delete_datawriter(writer_); }
+
+  std::string operator()(const fox::ClientMessage& m) {
+    if (m.encoding != "cdr") return "encoding '" + m.encoding + "' refused: the cell's topics take cdr";
+    if (m.size < 4 || m.size > 4096) return "a TaskRequest is 4 to 4096 bytes of CDR, not " + std::to_string(m.size);
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.size));
+    std::memcpy(payload.data, m.data, m.size);
+    payload.length = static_cast<uint32_t>(m.size);
+    cell::msg::TaskRequest request;
+    cell::msg::TaskRequestPubSubType type;
+    bool ok = false;
+    try {
+      ok = type.deserialize(&payload, &request);
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    if (!ok) return "the bytes do not decode as a cell::msg::TaskRequest (CDR with its encapsulation header)";
+    // a request written before cell-force's reader matched would be lost without a word
+    fdds::PublicationMatchedStatus matched;
+    for (int i = 0; i < 100; ++i) {
+      writer_->get_publication_matched_status(matched);
+      if (matched.current_count > 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (matched.current_count == 0)
+      return std::string("no reader of ") + topics::kTaskRequest + " (is cell-force running?): the request was not sent";
+    ix::RawSample s;
+    s.bytes.assign(m.data, m.data + m.size);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!writer_->write(&s)) return "the DDS writer refused the sample";
+    std::cerr << "cellctl bridge: task request " << request.task_id() << " (" << request.strategy()
+              << ") from a client written" << std::endl;
+    return "";
+  }
+
+ private:
+  ix::Graph& g_;
+  fdds::DataWriter* writer_ = nullptr;
+  std::mutex mutex_;
+};
+
+}  // namespace
+
+int cmd_bridge(const IntrospectionArgs& a) {
+  const Flags f = parse_flags(a, "", {"--port", "--address", "--topics", "--wait", "--max-backlog-mb"},
+                              {"--allow-publish"});
+  fox::ServerOptions opt;
+  opt.port = static_cast<uint16_t>(f.number("--port", 8765, 0, 65535));
+  if (f.has("--address")) opt.address = f.values.at("--address");
+  opt.max_client_backlog_bytes = static_cast<size_t>(f.number("--max-backlog-mb", 4, 0.01, 1024) * 1024 * 1024);
+  const double wait_s = f.number("--wait", 0.5, 0, 3600);
+  const auto wanted_list = f.list("--topics");
+  const std::set<std::string> wanted(wanted_list.begin(), wanted_list.end());
+  const bool allow_publish = f.has("--allow-publish");
+  if (allow_publish) opt.publishable_topics = {topics::kTaskRequest};
+  opt.name = "cell (domain " + std::to_string(a.domain) + ")";
+
+  ix::Graph g(a.domain, "cellctl-bridge", a.profiles);
+  g.set_builtin_types(a.builtin_types);
+  std::unique_ptr<RequestRelay> relay;
+  if (allow_publish) relay = std::make_unique<RequestRelay>(g);
+  fox::Server server(opt, [&relay](const fox::ClientMessage& m) {
+    return relay ? (*relay)(m) : std::string("this bridge takes no messages from clients");
+  });
+  Forwarder forwarder(server);
+  server.start();
+  std::cerr << "cellctl bridge: serving foxglove.websocket.v1 on ws://" << opt.address << ":" << server.port()
+            << " for domain " << a.domain
+            << (allow_publish ? "; clients may publish on cell/task/request" : "; clients may not publish")
+            << std::endl;
+  // tests and scripts read the port from here when they asked for any free one
+  std::cout << "port " << server.port() << std::endl;
+
+  std::map<std::string, fdds::DataReader*> readers;
+  std::set<std::string> unresolved_reported;
+  sleep_for(ms(wait_s));
+  while (!stop_requested()) {
+    for (const auto& [name, t] : g.topics()) {
+      if (t.writers == 0 || readers.count(name) || (!wanted.empty() && !wanted.count(name))) continue;
+      auto rt = g.resolve(t, std::chrono::milliseconds(500));
+      if (!rt.type) {
+        // no schema yet (its type lookup is pending): try again on the next pass
+        if (unresolved_reported.insert(name).second)
+          std::cerr << "cellctl bridge: " << name << ": type not resolved yet (" << rt.error << ")" << std::endl;
+        continue;
+      }
+      fox::Channel ch;
+      ch.topic = name;
+      ch.encoding = "cdr";
+      ch.schema_name = t.type_name;
+      ch.schema = ix::omg_idl(rt.type);
+      ch.schema_encoding = "omgidl";
+      ch.keep_last = t.transient_local;
+      const uint32_t id = server.add_channel(ch);
+      fdds::Topic* topic = raw_topic(g, t.name, t.type_name, 4096);
+      auto* r = g.subscriber()->create_datareader(topic, reader_qos(t.reliable, t.transient_local, 64), nullptr,
+                                                   fdds::StatusMask::none());
+      if (!r) throw ix::IntrospectionError("cannot create a reader on " + name);
+      forwarder.bind(r, id);
+      r->set_listener(&forwarder, fdds::StatusMask::data_available());
+      readers[name] = r;
+      std::cerr << "cellctl bridge: channel " << id << ": " << name << " (" << t.type_name << ")" << std::endl;
+    }
+    sleep_for(std::chrono::milliseconds(500));
+  }
+  for (auto& [name, r] : readers) {
+    r->set_listener(nullptr);
+    g.subscriber()->delete_datareader(r);
+  }
+  server.stop();
+  const auto s = server.stats();
+  std::cerr << "cellctl bridge: " << s.clients_connected << " client(s) served, " << s.clients_dropped
+            << " dropped as too slow, " << s.messages_sent << " messages sent, " << s.samples_dropped
+            << " samples dropped, " << s.client_messages << " client messages written, " << s.client_messages_refused
+            << " refused" << std::endl;
+  return 0;
+}
+
+}  // namespace cell::cellctl
