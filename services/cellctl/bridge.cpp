@@ -1,7 +1,7 @@
 // cellctl bridge: the cell's topics for Foxglove and Lichtblick, over the Foxglove
 // WebSocket protocol (common/foxglove). Each topic with a writer becomes a channel whose
 // schema is its type's OMG IDL, resolved from the wire; its samples are forwarded as the
-// CDR bytes DDS delivered. Clients may publish on cell/task/request only with
+// CDR bytes DDS delivered, read from DDS only while some client subscribes. Clients may publish on cell/task/request only with
 // --allow-publish, and only what decodes as a TaskRequest is written.
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -34,6 +34,10 @@ class Forwarder : public fdds::DataReaderListener {
   void bind(fdds::DataReader* r, uint32_t channel) {
     std::lock_guard<std::mutex> lock(mutex_);
     channels_[r] = channel;
+  }
+  void unbind(fdds::DataReader* r) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    channels_.erase(r);
   }
   void on_data_available(fdds::DataReader* reader) override {
     uint32_t channel = 0;
@@ -153,42 +157,80 @@ int cmd_bridge(const IntrospectionArgs& a) {
   // tests and scripts read the port from here when they asked for any free one
   std::cout << "port " << server.port() << std::endl;
 
-  std::map<std::string, fdds::DataReader*> readers;
+  // A channel for each topic with a writer; its DDS reader only while a client subscribes
+  // (a reader costs the writers one more send per sample), except for the transient-local
+  // topics, whose latest sample the server keeps for the next subscriber.
+  struct Stream {
+    ix::TopicInfo topic;
+    uint32_t channel = 0;
+    fdds::DataReader* reader = nullptr;
+    Clock::time_point idle_since = Clock::now();
+  };
+  std::map<std::string, Stream> streams;
   std::set<std::string> unresolved_reported;
+  auto open_reader = [&](Stream& st) {
+    const auto& t = st.topic;
+    fdds::Topic* topic = raw_topic(g, t.name, t.type_name, 4096);
+    auto* r = g.subscriber()->create_datareader(topic, reader_qos(t.reliable, t.transient_local, 64), nullptr,
+                                                 fdds::StatusMask::none());
+    if (!r) throw ix::IntrospectionError("cannot create a reader on " + t.name);
+    forwarder.bind(r, st.channel);
+    r->set_listener(&forwarder, fdds::StatusMask::data_available());
+    st.reader = r;
+  };
+  auto close_reader = [&](Stream& st) {
+    st.reader->set_listener(nullptr);
+    forwarder.unbind(st.reader);
+    g.subscriber()->delete_datareader(st.reader);
+    st.reader = nullptr;
+  };
   sleep_for(ms(wait_s));
+  auto last_scan = Clock::now() - std::chrono::seconds(1);
   while (!stop_requested()) {
-    for (const auto& [name, t] : g.topics()) {
-      if (t.writers == 0 || readers.count(name) || (!wanted.empty() && !wanted.count(name))) continue;
-      auto rt = g.resolve(t, std::chrono::milliseconds(500));
-      if (!rt.type) {
-        // no schema yet (its type lookup is pending): try again on the next pass
-        if (unresolved_reported.insert(name).second)
-          std::cerr << "cellctl bridge: " << name << ": type not resolved yet (" << rt.error << ")" << std::endl;
-        continue;
+    if (Clock::now() - last_scan >= std::chrono::milliseconds(500)) {
+      last_scan = Clock::now();
+      for (const auto& [name, t] : g.topics()) {
+        if (t.writers == 0 || streams.count(name) || (!wanted.empty() && !wanted.count(name))) continue;
+        auto rt = g.resolve(t, std::chrono::milliseconds(500));
+        if (!rt.type) {
+          // no schema yet (its type lookup is pending): try again on the next pass
+          if (unresolved_reported.insert(name).second)
+            std::cerr << "cellctl bridge: " << name << ": type not resolved yet (" << rt.error << ")" << std::endl;
+          continue;
+        }
+        fox::Channel ch;
+        ch.topic = name;
+        ch.encoding = "cdr";
+        ch.schema_name = t.type_name;
+        ch.schema = ix::omg_idl(rt.type);
+        ch.schema_encoding = "omgidl";
+        ch.keep_last = t.transient_local;
+        Stream st;
+        st.topic = t;
+        st.channel = server.add_channel(ch);
+        if (t.transient_local) open_reader(st);
+        std::cerr << "cellctl bridge: channel " << st.channel << ": " << name << " (" << t.type_name << ")" << std::endl;
+        streams.emplace(name, st);
       }
-      fox::Channel ch;
-      ch.topic = name;
-      ch.encoding = "cdr";
-      ch.schema_name = t.type_name;
-      ch.schema = ix::omg_idl(rt.type);
-      ch.schema_encoding = "omgidl";
-      ch.keep_last = t.transient_local;
-      const uint32_t id = server.add_channel(ch);
-      fdds::Topic* topic = raw_topic(g, t.name, t.type_name, 4096);
-      auto* r = g.subscriber()->create_datareader(topic, reader_qos(t.reliable, t.transient_local, 64), nullptr,
-                                                   fdds::StatusMask::none());
-      if (!r) throw ix::IntrospectionError("cannot create a reader on " + name);
-      forwarder.bind(r, id);
-      r->set_listener(&forwarder, fdds::StatusMask::data_available());
-      readers[name] = r;
-      std::cerr << "cellctl bridge: channel " << id << ": " << name << " (" << t.type_name << ")" << std::endl;
     }
-    sleep_for(std::chrono::milliseconds(500));
+    for (auto& [name, st] : streams) {
+      if (st.topic.transient_local) continue;
+      const bool wanted_now = server.has_subscribers(st.channel);
+      if (wanted_now) st.idle_since = Clock::now();
+      if (wanted_now && !st.reader) {
+        open_reader(st);
+        std::cerr << "cellctl bridge: reading " << name << " (subscribed)" << std::endl;
+      }
+      // a client that resubscribes at once (a layout change) keeps its stream
+      if (!wanted_now && st.reader && Clock::now() - st.idle_since > std::chrono::seconds(2)) {
+        close_reader(st);
+        std::cerr << "cellctl bridge: stopped reading " << name << " (no subscriber)" << std::endl;
+      }
+    }
+    sleep_for(std::chrono::milliseconds(100));
   }
-  for (auto& [name, r] : readers) {
-    r->set_listener(nullptr);
-    g.subscriber()->delete_datareader(r);
-  }
+  for (auto& [name, st] : streams)
+    if (st.reader) close_reader(st);
   server.stop();
   const auto s = server.stats();
   std::cerr << "cellctl bridge: " << s.clients_connected << " client(s) served, " << s.clients_dropped

@@ -126,6 +126,14 @@ TEST_F(FoxgloveBridge, TheReferenceClientDecodesTheWrenchOfAPhase1TaskAsTheTaskC
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_file(dir + "/task.log");
   node->stop(SIGTERM);
   ASSERT_TRUE(WIFEXITED(node->status()) && WEXITSTATUS(node->status()) == 0) << read_file(dir + "/client.log");
+  // the bridge reads a stream from DDS only while a client subscribes to it
+  EXPECT_NE(read_file(bridge_log_).find("reading cell/sensor/wrench (subscribed)"), std::string::npos);
+  const auto unsubscribed_by = std::chrono::steady_clock::now() + 10s;
+  while (read_file(bridge_log_).find("stopped reading cell/sensor/wrench") == std::string::npos &&
+         std::chrono::steady_clock::now() < unsubscribed_by)
+    std::this_thread::sleep_for(50ms);
+  EXPECT_NE(read_file(bridge_log_).find("stopped reading cell/sensor/wrench"), std::string::npos)
+      << "the bridge kept its reader after the last client left: " << read_file(bridge_log_);
 
   // every row the task recorded, found by the wrench's seq among what the client decoded
   std::map<std::string, std::vector<std::string>> decoded;
