@@ -54,18 +54,7 @@ std::unique_ptr<cell::ChildProcess> spawn_cellctl(int domain, const std::vector<
   return std::make_unique<cell::ChildProcess>("cellctl", argv, std::vector<std::string>{}, log);
 }
 
-/// Its exit code once it ended by itself within `timeout`; -1 (and killed) otherwise.
-int wait_exit(cell::ChildProcess& child, std::chrono::seconds timeout) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (child.running()) {
-    if (std::chrono::steady_clock::now() > until) {
-      child.stop(SIGKILL);
-      return -1;
-    }
-    std::this_thread::sleep_for(20ms);
-  }
-  return WIFEXITED(child.status()) ? WEXITSTATUS(child.status()) : -1;
-}
+using cell::test::wait_exit;
 
 /// The blobs of a recording's samples of `topic`, in order.
 std::vector<std::vector<uint8_t>> blobs(const std::string& path, const std::string& topic) {
@@ -239,37 +228,43 @@ TEST_F(CellctlTest, EchoDecodesATypeCellctlWasNeverBuiltWith) {
   EXPECT_NE(out.find("ok: true\n"), std::string::npos) << out;
 }
 
+/// Records `count` known wrench samples written by a test writer with `cellctl record FILE`
+/// (the recorder mirrors the writer's reliable QoS: once matched, everything arrives) and
+/// returns their serialized bytes, in the order written.
+std::vector<std::vector<uint8_t>> record_known_wrenches(int domain, const std::string& file, const std::string& log,
+                                                        int count) {
+  std::vector<std::vector<uint8_t>> sent;
+  cell::dds::Participant participant(domain, "test-publisher");
+  cell::dds::Writer<msg::WrenchPubSubType> writer(participant, topics::kWrench, qos::kStatusWriter);
+  const auto rec = spawn_cellctl(domain, {"record", file, "--topics", topics::kWrench, "--wait", "20"}, log);
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  while (writer.matched() == 0 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
+  EXPECT_GT(writer.matched(), 0) << "recorder did not match";
+  if (writer.matched() == 0) return sent;
+  std::this_thread::sleep_for(300ms);
+  for (int i = 1; i <= count; ++i) {
+    msg::Wrench w;
+    w.header().seq(static_cast<uint64_t>(i));
+    w.header().stamp_ns(realtime_ns());
+    w.force({0.5 * i, -1.0 / i, 100.0 + i});
+    w.torque({1e-3 * i, 2e-3, -3e-3});
+    w.flags(static_cast<uint32_t>(i % 8));
+    sent.push_back(serialized<msg::WrenchPubSubType>(w));
+    EXPECT_TRUE(writer.write(w));
+    std::this_thread::sleep_for(2ms);
+  }
+  EXPECT_TRUE(writer.wait_acknowledged(5000ms));
+  rec->signal(SIGTERM);
+  EXPECT_EQ(wait_exit(*rec, 10s), 0) << "the recorder did not stop cleanly";
+  return sent;
+}
+
 // Known samples -> record -> file holds exactly their bytes; play -> second recorder holds
 // the same bytes again.
 TEST_F(CellctlTest, RecordingPlayedBackIsByteIdentical) {
   const std::string first = log_dir() + "/first.sqlite", second = log_dir() + "/second.sqlite";
-  constexpr int kSamples = 200;
-  std::vector<std::vector<uint8_t>> sent;
-  {
-    cell::dds::Participant participant(domain_, "test-publisher");
-    cell::dds::Writer<msg::WrenchPubSubType> writer(participant, topics::kWrench, qos::kStatusWriter);
-    const auto rec = spawn_cellctl(domain_, {"record", first, "--topics", topics::kWrench, "--wait", "20"},
-                                    log_dir() + "/record1.log");
-    // the recorder mirrors the writer's reliable QoS: wait for it, then everything arrives
-    const auto until = std::chrono::steady_clock::now() + 20s;
-    while (writer.matched() == 0 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
-    ASSERT_GT(writer.matched(), 0) << "recorder did not match";
-    std::this_thread::sleep_for(300ms);
-    for (int i = 1; i <= kSamples; ++i) {
-      msg::Wrench w;
-      w.header().seq(static_cast<uint64_t>(i));
-      w.header().stamp_ns(realtime_ns());
-      w.force({0.5 * i, -1.0 / i, 100.0 + i});
-      w.torque({1e-3 * i, 2e-3, -3e-3});
-      w.flags(static_cast<uint32_t>(i % 8));
-      sent.push_back(serialized<msg::WrenchPubSubType>(w));
-      ASSERT_TRUE(writer.write(w));
-      std::this_thread::sleep_for(2ms);
-    }
-    ASSERT_TRUE(writer.wait_acknowledged(5000ms));
-    rec->signal(SIGTERM);
-    ASSERT_EQ(wait_exit(*rec, 10s), 0);
-  }
+  const auto sent = record_known_wrenches(domain_, first, log_dir() + "/record1.log", 200);
+  ASSERT_EQ(sent.size(), 200u);
   const auto recorded = blobs(first, topics::kWrench);
   ASSERT_EQ(recorded.size(), sent.size());
   for (size_t i = 0; i < sent.size(); ++i) ASSERT_EQ(recorded[i], sent[i]) << "sample " << i;
@@ -343,31 +338,8 @@ Dumped mcap_dump(const std::string& file, bool truncated) {
 // MCAP file into a SQLite recorder, the same bytes again.
 TEST_F(CellctlTest, McapRecordingReadsBackByteIdenticalInTheReferenceReaderAndPlaysBack) {
   const std::string file = log_dir() + "/run.mcap", second = log_dir() + "/replayed.sqlite";
-  constexpr int kSamples = 200;
-  std::vector<std::vector<uint8_t>> sent;
-  {
-    cell::dds::Participant participant(domain_, "test-publisher");
-    cell::dds::Writer<msg::WrenchPubSubType> writer(participant, topics::kWrench, qos::kStatusWriter);
-    const auto rec = spawn_cellctl(domain_, {"record", file, "--topics", topics::kWrench, "--wait", "20"},
-                                   log_dir() + "/record.log");
-    const auto until = std::chrono::steady_clock::now() + 20s;
-    while (writer.matched() == 0 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
-    ASSERT_GT(writer.matched(), 0) << "recorder did not match";
-    std::this_thread::sleep_for(300ms);
-    for (int i = 1; i <= kSamples; ++i) {
-      msg::Wrench w;
-      w.header().seq(static_cast<uint64_t>(i));
-      w.header().stamp_ns(realtime_ns());
-      w.force({0.25 * i, 1.0 / i, -50.0 - i});
-      w.flags(static_cast<uint32_t>(i % 4));
-      sent.push_back(serialized<msg::WrenchPubSubType>(w));
-      ASSERT_TRUE(writer.write(w));
-      std::this_thread::sleep_for(2ms);
-    }
-    ASSERT_TRUE(writer.wait_acknowledged(5000ms));
-    rec->signal(SIGTERM);
-    ASSERT_EQ(wait_exit(*rec, 10s), 0);
-  }
+  const auto sent = record_known_wrenches(domain_, file, log_dir() + "/record.log", 200);
+  ASSERT_EQ(sent.size(), 200u);
   const Dumped d = mcap_dump(file, false);
   ASSERT_EQ(d.code, 0) << d.log;
   ASSERT_EQ(d.messages.size(), sent.size()) << d.log;

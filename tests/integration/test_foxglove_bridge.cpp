@@ -23,12 +23,7 @@ namespace {
 
 constexpr double kPinsX = 0.55, kPinsY = 0.0, kSeatZ = 0.04, kStartZ = 0.065;
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cell::test::read_file;
 
 /// The rows of a CSV file after its header line, split on commas.
 std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
@@ -43,18 +38,6 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
     rows.push_back(cells);
   }
   return rows;
-}
-
-int exit_code(cell::ChildProcess& p, std::chrono::seconds timeout) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (p.running()) {
-    if (std::chrono::steady_clock::now() > until) {
-      p.stop(SIGKILL);
-      return -1;
-    }
-    std::this_thread::sleep_for(20ms);
-  }
-  return WIFEXITED(p.status()) ? WEXITSTATUS(p.status()) : -1;
 }
 
 class FoxgloveBridge : public test::CellTest {
@@ -174,7 +157,7 @@ TEST_F(FoxgloveBridge, AClientPublishesATaskOnlyWhenTheBridgeAllowsIt) {
     std::vector<std::string> args = {"--url", "ws://127.0.0.1:" + std::to_string(port)};
     args.insert(args.end(), publish.begin(), publish.end());
     auto refused = node_client(args, dir + "/refused.log");
-    EXPECT_EQ(exit_code(*refused, 30s), 3) << read_file(dir + "/refused.log");
+    EXPECT_EQ(test::wait_exit(*refused, 30s), 3) << read_file(dir + "/refused.log");
     EXPECT_NE(read_file(dir + "/refused.log").find("--allow-publish"), std::string::npos)
         << "the refusal does not say how to allow it: " << read_file(dir + "/refused.log");
     bridge_->stop(SIGTERM);
@@ -185,7 +168,7 @@ TEST_F(FoxgloveBridge, AClientPublishesATaskOnlyWhenTheBridgeAllowsIt) {
   std::vector<std::string> args = {"--url", "ws://127.0.0.1:" + std::to_string(port)};
   args.insert(args.end(), publish.begin(), publish.end());
   auto accepted = node_client(args, dir + "/accepted.log");
-  ASSERT_EQ(exit_code(*accepted, 30s), 0) << read_file(dir + "/accepted.log") << read_file(bridge_log_);
+  ASSERT_EQ(test::wait_exit(*accepted, 30s), 0) << read_file(dir + "/accepted.log") << read_file(bridge_log_);
   const msg::TaskStatus st = client_->wait_task(4242, 30s);
   ASSERT_EQ(st.state(), msg::TASK_SUCCEEDED) << st.reason().to_string();
   EXPECT_NEAR(st.final_pose()[2], 0.07, 0.001);
@@ -226,7 +209,7 @@ TEST(FoxgloveBridgeFlags, ABadPortIsAUsageErrorNamingTheFlag) {
   cell::ChildProcess p("cellctl",
                        {CELL_CELLCTL, "--domain", std::to_string(test::private_domain()), "bridge", "--port", "70000"},
                        {}, log);
-  EXPECT_EQ(exit_code(p, 20s), 2);
+  EXPECT_EQ(test::wait_exit(p, 20s), 2);
   EXPECT_NE(read_file(log).find("--port"), std::string::npos) << read_file(log);
 }
 

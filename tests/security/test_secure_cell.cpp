@@ -25,12 +25,7 @@ namespace {
 const std::vector<std::string> kServices = {"cell-sim", "cell-sensor", "cell-motion", "cell-force"};
 constexpr double kPinsX = 0.55, kPinsY = 0.0, kSeatZ = 0.04, kStartZ = 0.065;
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cell::test::read_file;
 void write_file(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 int run(const std::string& command) {

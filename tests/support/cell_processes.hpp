@@ -70,6 +70,26 @@ inline const bool kPrintServiceLogsOnFailure = [] {
 #endif
 
 /// A private domain: distinct per test process and per call within it.
+/// The whole text of a file ("" if it cannot be read).
+inline std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+/// The exit code of a child once it ended by itself within `timeout`; -1 (and killed) if it
+/// did not, or was killed by a signal.
+inline int wait_exit(cell::ChildProcess& child, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (child.running()) {
+    if (std::chrono::steady_clock::now() > until) {
+      child.stop(SIGKILL);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return WIFEXITED(child.status()) ? WEXITSTATUS(child.status()) : -1;
+}
+
 inline int private_domain() {
   static int counter = 0;
   return 1 + (static_cast<int>(getpid()) * 7 + counter++) % 200;
