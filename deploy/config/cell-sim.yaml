@@ -46,6 +46,10 @@ motion:
   max_angular_speed: 3.0             # [rad/s]
   pose_linear_speed: 0.05
   pose_angular_speed: 0.5
+  # A command stamped further than this from cell-motion's clock is refused and stops the
+  # robot (a replay, or a controller host whose clock is off): hosts apart must be
+  # synchronised (NTP, PTP) well within it. 0 turns the check off.
+  command_max_age: 1.0               # [s]
   # The servo's cycles are locked to the phase of the command stream: a command arriving
   # within [-early, +late] of its slot is applied at once, an earlier one waits for the slot,
   # without one the cycle runs at the slot's end; so the set-point period stays within

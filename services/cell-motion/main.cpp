@@ -64,13 +64,17 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
     eprosima::fastdds::dds::SampleInfo info;
     size_t taken = 0;  // all of them, the newest kCapacity kept (staged_ is a ring too)
     while (reader->take_next_sample(&incoming_, &info) == cell::dds::kOk)
-      if (info.valid_data) staged_[taken++ % kCapacity] = incoming_;
+      if (info.valid_data) {
+        staged_source_[taken % kCapacity] = cell::dds::writer_id(info);
+        staged_[taken++ % kCapacity] = incoming_;
+      }
     if (taken == 0) return;
     const int64_t arrival = monotonic_ns();
     std::lock_guard<std::mutex> lock(mutex_);
     for (size_t i = taken > kCapacity ? taken - kCapacity : 0; i < taken; ++i) {
       const size_t slot = (head_ + size_) % kCapacity;
       ring_[slot] = staged_[i % kCapacity];
+      source_[slot] = staged_source_[i % kCapacity];
       arrival_ns_[slot] = arrival;
       if (size_ < kCapacity) ++size_;
       else head_ = (head_ + 1) % kCapacity;
@@ -122,6 +126,7 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
   std::array<msg::MotionCommand, kCapacity> ring_, staged_;  // staged_, incoming_: the listener's only
   msg::MotionCommand incoming_;
   std::array<int64_t, kCapacity> arrival_ns_{};
+  std::array<uint64_t, kCapacity> source_{}, staged_source_{};  // each command's writer (cell::dds::writer_id)
   msg::MotionCommand command_;
   size_t head_ = 0, size_ = 0;
   int64_t newest_arrival_ns_ = -1;
@@ -161,10 +166,11 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
     }
     while (size_ > 0) {
       command_ = ring_[head_];
+      const uint64_t source = source_[head_];
       pacer_.command_applied(arrival_ns_[head_]);
       head_ = (head_ + 1) % kCapacity;
       --size_;
-      servo_.on_command(cell::dds::from_msg(command_), now);
+      servo_.on_command(cell::dds::from_msg(command_, source), now, realtime_ns());
     }
     const motion::SetPoint sp = servo_.cycle(now);
     if (sp.valid) arm_.write_setpoint(sp.q, sp.qd);

@@ -431,7 +431,9 @@ const std::vector<BadSample> kKinds = {{"nan", true},           {"inf", true},  
 
 void stamp(msg::Header& h, const std::string& kind, int i) {
   const int64_t now = realtime_ns();
-  h.seq(kind == "seq_backwards" ? uint64_t(1000 - i) : uint64_t(1000000 + i));
+  // one writer's seq, increasing over the whole row, except where it is meant to go back
+  static uint64_t next_seq = 1000000;
+  h.seq(kind == "seq_backwards" ? uint64_t(1000 - i) : ++next_seq);
   h.stamp_ns(kind == "stamp_future" ? now + 3600'000'000'000LL : kind == "stamp_hour_ago" ? now - 3600'000'000'000LL : now);
 }
 double bad_value(const std::string& kind, double valid) {
@@ -497,7 +499,8 @@ TEST_F(BadInputRow, BadMotionCommandsNeverMoveTheArmAndAreReportedOncePerBurst) 
                      m.pose()[0] = 5.0, m.pose()[1] = 0, m.pose()[2] = 0.1;
                    }});
   for (const auto& [kind, fill] : kinds) {
-    const bool must_not_move = kind != "seq_backwards" && kind != "stamp_future" && kind != "stamp_hour_ago";
+    // every kind, the out-of-order and stale ones too: cell-motion checks each command's
+    // values, its writer's order and its stamp
     stop_robot(w);
     const size_t from = line_count(log);
     const msg::RobotState before = client_->latest_state();
@@ -512,11 +515,9 @@ TEST_F(BadInputRow, BadMotionCommandsNeverMoveTheArmAndAreReportedOncePerBurst) 
     const size_t reports = count_lines(log, "rejected", from);
     note(kind + ": moved " + std::to_string(int(std::lround(moved * 1e6))) + " um, " + std::to_string(reports) +
          " log reports, mode " + std::to_string(int(after.mode())));
-    if (must_not_move) {
-      EXPECT_LT(moved, 1e-4) << kind << ": the arm moved " << moved * 1e3 << " mm";
-      EXPECT_NEAR(after.target()[0], before.target()[0], 1e-4) << kind;
-      EXPECT_EQ(reports, 1u) << kind << ": reported " << reports << " times for a burst of " << kBurst;
-    }
+    EXPECT_LT(moved, 1e-4) << kind << ": the arm moved " << moved * 1e3 << " mm";
+    EXPECT_NEAR(after.target()[0], before.target()[0], 1e-4) << kind;
+    EXPECT_EQ(reports, 1u) << kind << ": reported " << reports << " times for a burst of " << kBurst;
   }
   stop_robot(w);
   check_recording();

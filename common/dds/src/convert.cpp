@@ -93,7 +93,7 @@ void to_msg(const control::Command& c, msg::MotionCommand& out) {
   out.speed_limit()[1] = c.angular_speed;
 }
 
-motion::ServoCommand from_msg(const msg::MotionCommand& c) {
+motion::ServoCommand from_msg(const msg::MotionCommand& c, uint64_t source) {
   motion::ServoCommand s;
   s.raw_kind = static_cast<int>(c.kind());  // for the servo's message naming a bad kind
   s.kind = c.kind() == msg::COMMAND_TWIST  ? motion::CommandKind::twist
@@ -108,6 +108,8 @@ motion::ServoCommand from_msg(const msg::MotionCommand& c) {
   s.angular_speed = c.speed_limit()[1];
   s.seq = c.header().seq();
   s.answers_wrench_seq = c.answers_wrench_seq();
+  s.stamp_ns = c.header().stamp_ns();
+  s.source = source;
   return s;
 }
 

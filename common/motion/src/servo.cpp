@@ -50,6 +50,7 @@ ServoConfig servo_config_from_config(const ConfigNode& s) {
   c.max_angular_speed = s.number("max_angular_speed", 1e-3, 50.0);
   c.pose_linear_speed = s.number_or("pose_linear_speed", 0.05, 1e-4, c.max_linear_speed);
   c.pose_angular_speed = s.number_or("pose_angular_speed", 0.5, 1e-4, c.max_angular_speed);
+  c.command_max_age = s.number_or("command_max_age", 1.0, 0.0, 3600.0);
   ConfigNode w = s.section("workspace");
   c.workspace.r_min = w.number("r_min", 0.0, 2.0);
   c.workspace.r_max = w.number("r_max", c.workspace.r_min, 2.0);
@@ -118,7 +119,7 @@ void Servo::stop(uint32_t fault, const std::string& why) {
   if (have_state_) hold_measured();
 }
 
-bool Servo::on_command(const ServoCommand& c, int64_t now_ns) {
+bool Servo::on_command(const ServoCommand& c, int64_t now_ns, int64_t realtime_now_ns) {
   const bool finite = c.twist.allFinite() && c.pose.allFinite() && std::isfinite(c.linear_speed) &&
                       std::isfinite(c.angular_speed);
   if (!finite) {
@@ -153,7 +154,39 @@ bool Servo::on_command(const ServoCommand& c, int64_t now_ns) {
       return false;
     }
   }
+  if (c.source != 0) {
+    const bool streaming = (mode_ == Mode::twist || mode_ == Mode::pose) && source_ != 0 &&
+                           now_ns - command_ns_ < static_cast<int64_t>(config_.command_timeout * 1e9);
+    if (streaming && c.source != source_) {
+      stop(kFaultInvalidCommand,
+           "rejected a command from a second writer of robot commands while another one is streaming (one "
+           "controller at a time); robot stopped");
+      return false;
+    }
+    if (c.source == source_ && c.seq == source_seq_) return true;  // a repeat: already taken
+    if (c.source == source_ && c.seq < source_seq_) {
+      // the same text for a whole burst: logged once
+      stop(kFaultInvalidCommand,
+           "rejected a command whose seq goes back from the same writer's last accepted one (a replay, or a "
+           "writer's bug); robot stopped");
+      return false;
+    }
+  }
+  if (config_.command_max_age > 0 && c.stamp_ns != 0 && realtime_now_ns != 0) {
+    const double age = double(realtime_now_ns - c.stamp_ns) * 1e-9;
+    if (std::abs(age) > config_.command_max_age) {
+      char buf[240];
+      std::snprintf(buf, sizeof buf,
+                    "rejected a command stamped more than %.3g s %s this host's clock (motion.command_max_age: a "
+                    "replay, or clocks not synchronised); robot stopped",
+                    config_.command_max_age, age > 0 ? "behind" : "ahead of");
+      stop(kFaultInvalidCommand, buf);
+      return false;
+    }
+  }
   if (mode_ == Mode::fault) return false;  // the arm is silent: nothing can be applied
+  source_ = c.source;
+  source_seq_ = c.seq;
   last_seq_ = c.seq;
   answered_wrench_seq_ = c.answers_wrench_seq;
   command_ = c;

@@ -682,5 +682,87 @@ motion:
                   "cell.yaml: motion.workspace.z");
 }
 
+// ---- commands checked against their writer and their stamp ---------------------------
+
+ServoCommand from(uint64_t source, uint64_t seq, const Eigen::Vector4d& v) {
+  ServoCommand c = twist(v);
+  c.source = source;
+  c.seq = seq;
+  return c;
+}
+
+TEST_F(ServoTest, ASeqGoingBackFromTheSameWriterStopsTheRobotAndARepeatIsDropped) {
+  start_at(kHome);
+  tick();
+  const Eigen::Vector4d v(0.01, 0.0, 0.0, 0.0);
+  ASSERT_TRUE(servo_.on_command(from(7, 10, v), now_));
+  tick();
+  ASSERT_TRUE(servo_.on_command(from(7, 11, v), now_));
+  tick();
+  EXPECT_TRUE(servo_.on_command(from(7, 11, Eigen::Vector4d(0.2, 0, 0, 0)), now_));  // the same seq again
+  EXPECT_EQ(servo_.last_command_seq(), 11u);
+  EXPECT_EQ(servo_.mode(), Mode::twist);
+  const Pose before = servo_.target();
+  tick();
+  EXPECT_NEAR(servo_.target()(0) - before(0), v(0) * kDt, 1e-9) << "the repeat was applied";
+  EXPECT_FALSE(servo_.on_command(from(7, 9, v), now_));
+  EXPECT_EQ(servo_.mode(), Mode::stopped);
+  EXPECT_TRUE(servo_.faults() & kFaultInvalidCommand);
+  EXPECT_NE(servo_.reason().find("seq goes back"), std::string::npos) << servo_.reason();
+  // the writer's next command, in order, resumes
+  EXPECT_TRUE(servo_.on_command(from(7, 12, v), now_));
+  EXPECT_EQ(servo_.mode(), Mode::twist);
+}
+
+TEST_F(ServoTest, ASecondWriterWhileOneStreamsIsRejectedAndOneThatTakesOverLaterIsNot) {
+  start_at(kHome);
+  tick();
+  const Eigen::Vector4d v(0.01, 0.0, 0.0, 0.0);
+  ASSERT_TRUE(servo_.on_command(from(7, 100, v), now_));
+  tick();
+  // another controller (its seq from 1) while the first streams
+  EXPECT_FALSE(servo_.on_command(from(8, 1, v), now_));
+  EXPECT_EQ(servo_.mode(), Mode::stopped);
+  EXPECT_NE(servo_.reason().find("second writer"), std::string::npos) << servo_.reason();
+  // a restarted controller (a new writer, its seq from 1) once the robot stopped
+  EXPECT_TRUE(servo_.on_command(from(9, 1, v), now_));
+  EXPECT_EQ(servo_.mode(), Mode::twist);
+  // and one after the first went silent for command_timeout (the robot stopped by it)
+  for (int i = 0; i < 200; ++i) tick();
+  EXPECT_EQ(servo_.mode(), Mode::stopped);
+  EXPECT_TRUE(servo_.on_command(from(10, 1, v), now_));
+}
+
+TEST_F(ServoTest, ACommandStampedFarFromThisHostsClockStopsTheRobot) {
+  start_at(kHome);
+  tick();
+  const int64_t wall = 1'800'000'000'000'000'000LL;
+  ServoCommand c = twist(Eigen::Vector4d(0.01, 0, 0, 0));
+  c.stamp_ns = wall - 3'000'000'000LL;  // 3 s ago
+  EXPECT_FALSE(servo_.on_command(c, now_, wall));
+  EXPECT_EQ(servo_.mode(), Mode::stopped);
+  EXPECT_NE(servo_.reason().find("more than 1 s behind"), std::string::npos) << servo_.reason();
+  c.stamp_ns = wall + 3600'000'000'000LL;  // an hour ahead
+  EXPECT_FALSE(servo_.on_command(c, now_, wall));
+  EXPECT_NE(servo_.reason().find("ahead of"), std::string::npos) << servo_.reason();
+  c.stamp_ns = wall - 2'000'000LL;  // 2 ms in flight
+  EXPECT_TRUE(servo_.on_command(c, now_, wall)) << servo_.reason();
+  EXPECT_EQ(servo_.mode(), Mode::twist);
+}
+
+TEST(ServoCommandAge, ZeroTurnsTheStampCheckOff) {
+  ServoConfig cfg = servo_config();
+  cfg.command_max_age = 0.0;
+  ScaraKinematics kin(geometry());
+  Servo servo(kin, cfg);
+  const IkResult ik = kin.inverse(kHome, Joints::Zero());
+  ASSERT_EQ(ik.status, IkStatus::ok);
+  servo.on_joint_state(ik.q, Joints::Zero(), 5 * kMs);
+  servo.cycle(6 * kMs);
+  ServoCommand c = twist(Eigen::Vector4d(0.01, 0, 0, 0));
+  c.stamp_ns = 1;  // 1970
+  EXPECT_TRUE(servo.on_command(c, 6 * kMs, 1'800'000'000'000'000'000LL)) << servo.reason();
+}
+
 }  // namespace
 }  // namespace cell::motion

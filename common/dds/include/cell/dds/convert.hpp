@@ -31,7 +31,8 @@ uint32_t faults_from_msg(uint32_t msg_faults);
 void from_msg(const msg::RobotState& m, control::RobotSample& out);
 /// The command's kind, twist, pose and speed limits into `out` (header left to the caller).
 void to_msg(const control::Command& c, msg::MotionCommand& out);
-motion::ServoCommand from_msg(const msg::MotionCommand& m);
+/// `source`: the writer's id (writer_id), 0 if unknown.
+motion::ServoCommand from_msg(const msg::MotionCommand& m, uint64_t source = 0);
 
 // tasks
 control::TaskRequest from_msg(const msg::TaskRequest& m);

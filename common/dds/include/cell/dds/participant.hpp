@@ -29,6 +29,15 @@ namespace fdds = eprosima::fastdds::dds;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 inline const ReturnCode kOk = ReturnCode::RETCODE_OK;
 
+/// A stable, non-zero id of the writer that sent a sample (its GUID hashed), for rules per
+/// writer in DDS-free code (motion::ServoCommand::source).
+inline uint64_t writer_id(const fdds::SampleInfo& info) {
+  uint64_t h = 1469598103934665603ULL;  // FNV-1a
+  const auto& guid = info.publication_handle.value;
+  for (size_t i = 0; i < sizeof guid; ++i) h = (h ^ static_cast<uint8_t>(guid[i])) * 1099511628211ULL;
+  return h == 0 ? 1 : h;
+}
+
 class DdsError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

@@ -25,6 +25,13 @@
 // A command that is not finite, has an unknown kind or a negative speed is rejected and
 // stops the robot; so is a twist above kImplausibleSpeedFactor times the speed limits (a
 // unit mistake: mm/s sent as m/s is 1000 times), where one a little above is clamped.
+// Commands are also checked against their writer (ServoCommand::source, when known): a seq
+// that goes back from the same writer's last one is rejected and stops the robot (a repeat
+// of that seq is dropped); a command from a second writer while another is streaming
+// (its last command less than command_timeout ago, in twist or pose mode) is rejected and
+// stops the robot: one controller at a time. A stamped command more than
+// `command_max_age` from this host's clock, either way, is rejected and stops the robot (a
+// replay, or hosts whose clocks disagree: they must be synchronised to within it).
 
 #include <cstdint>
 #include <string>
@@ -67,6 +74,7 @@ struct ServoConfig {
   double pose_angular_speed = 0.5;  ///< [rad/s]
   double frozen_motion = 5e-4;      ///< [rad or m, per joint] set-point travel that a frozen reading betrays
   double joint_limit_margin = 0.05; ///< [rad or m] a measured joint beyond its limit by more is refused
+  double command_max_age = 1.0;     ///< [s] a command stamped further from this host's clock is refused; 0: not checked
   Workspace workspace;
 };
 
@@ -74,7 +82,8 @@ struct ServoConfig {
 inline constexpr double kImplausibleSpeedFactor = 10.0;
 
 /// Reads `section` (keys rate_hz, command_timeout, state_timeout, max_linear_speed,
-/// max_angular_speed, pose_linear_speed, pose_angular_speed, workspace{...}). @throw ConfigError
+/// max_angular_speed, pose_linear_speed, pose_angular_speed, command_max_age,
+/// workspace{...}). @throw ConfigError
 ServoConfig servo_config_from_config(const ConfigNode& section);
 
 enum class CommandKind { twist, pose, stop, unknown };  ///< unknown: a kind on the wire this build does not know
@@ -88,6 +97,8 @@ struct ServoCommand {
   double angular_speed = 0.0;
   uint64_t seq = 0;
   uint64_t answers_wrench_seq = 0;
+  uint64_t source = 0;   ///< which writer sent it (any stable id per writer); 0: unknown, not checked
+  int64_t stamp_ns = 0;  ///< CLOCK_REALTIME when it was sent; 0: not stamped, not checked
 };
 
 struct SetPoint {
@@ -107,8 +118,10 @@ class Servo {
   /// The arm's driver lost its link for good (`why`): fault mode, FAULT_DRIVER_STALE with
   /// that reason, no set-point from now on. Allocates only on the first call.
   void on_driver_failed(const std::string& why);
-  /// Returns true if accepted; false if rejected (robot stopped, reason set).
-  bool on_command(const ServoCommand& c, int64_t now_ns);
+  /// Returns true if accepted (or a repeat of the last seq, dropped); false if rejected
+  /// (robot stopped, reason set). `realtime_now_ns`: this host's CLOCK_REALTIME, against
+  /// which a stamped command is checked (0: stamps not checked).
+  bool on_command(const ServoCommand& c, int64_t now_ns, int64_t realtime_now_ns = 0);
   /// One servo cycle: the set-point to send now. Call it about every period (cell-motion's
   /// CyclePacer moves a cycle within a window to meet a command's arrival): motion is
   /// integrated over the time since the previous cycle (0.1 to 2 periods). Never allocates
@@ -155,6 +168,7 @@ class Servo {
   bool command_pending_ = false;  ///< accepted but not applied by a cycle yet
   int64_t command_ns_ = 0;
   uint64_t last_seq_ = 0, answered_wrench_seq_ = 0;
+  uint64_t source_ = 0, source_seq_ = 0;  ///< the last accepted command's writer and its seq
   bool applied_new_ = false;
 };
 
