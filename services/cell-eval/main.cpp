@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -51,6 +52,8 @@ const char* kUsage =
     "  --timeout S          simulated time limit of one trial (default 90)\n"
     "  --jobs N             worker threads (default: the number of cores)\n"
     "  --csv FILE           write the table as CSV\n"
+    "  --traces DIR         write each trial's record (DIR/case-C-trial-T.csv: t, pose, wrench,\n"
+    "                       commanded twist, per tick) and DIR/index.csv (which case, outcome)\n"
     "  --png FILE           plot the success rate against the offset (python3-matplotlib)\n"
     "  --quiet              no progress on stderr\n"
     "Each trial moves the tool, in free space, to the phase's start pose plus a lateral\n"
@@ -113,6 +116,20 @@ struct Outcome {
   std::string reason;
 };
 
+/// One trial's record as CSV (DIR/case-C-trial-T.csv), the columns of evaluation::TraceRow.
+void write_trace(const std::string& dir, size_t c, size_t t, const evaluation::Trace& trace) {
+  const std::string path = dir + "/case-" + std::to_string(c) + "-trial-" + std::to_string(t) + ".csv";
+  std::ofstream out(path);
+  out << "t,x,y,z,theta,fx,fy,fz,mx,my,mz,vx,vy,vz,wz\n";
+  char line[512];
+  for (const auto& r : trace) {
+    std::snprintf(line, sizeof line, "%.4f,%.7f,%.7f,%.7f,%.6f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.5f\n",
+                  r.t, r.x, r.y, r.z, r.theta, r.fx, r.fy, r.fz, r.mx, r.my, r.mz, r.vx, r.vy, r.vz, r.wz);
+    out << line;
+  }
+  if (!out) throw std::runtime_error("--traces: cannot write " + path);
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
@@ -125,7 +142,7 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   log_set_min_level(LogLevel::warning);
   int phase = 0;
-  std::string variant = "clean", config_path, csv_path, png_path;
+  std::string variant = "clean", config_path, csv_path, png_path, traces_dir;
   std::vector<std::string> strategies;
   std::vector<double> offsets{0.0}, angles{0.0};
   int trials = 20, jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -169,6 +186,8 @@ int main(int argc, char** argv) {
         else sweeps.emplace_back(v.substr(0, eq), parse_spec(v.substr(eq + 1), a));
       } else if (cl.is("--csv")) {
         csv_path = cl.value();
+      } else if (cl.is("--traces")) {
+        traces_dir = cl.value();
       } else if (cl.is("--png")) {
         png_path = cl.value();
       } else if (cl.is("--quiet")) {
@@ -191,6 +210,11 @@ int main(int argc, char** argv) {
     }
   }
   if (config_path.empty()) config_path = default_config(phase, variant);
+  if (!traces_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(traces_dir, ec);
+    if (ec) usage_error("--traces: cannot create " + traces_dir + " (" + ec.message() + ")");
+  }
 
   // the cases: strategies x offsets x angles x sweep grid
   std::vector<Case> cases;
@@ -267,7 +291,9 @@ int main(int argc, char** argv) {
           progress.advance();
           continue;
         }
-        const auto r = cell.run_task(c.strategy, c.params, timeout);
+        evaluation::Trace trace;
+        const auto r = cell.run_task(c.strategy, c.params, timeout, traces_dir.empty() ? nullptr : &trace);
+        if (!traces_dir.empty()) write_trace(traces_dir, k / trials, k % trials, trace);
         o.success = r.succeeded();
         o.time = r.time;
         o.peak_force = r.peak_force;
@@ -329,6 +355,24 @@ int main(int argc, char** argv) {
                   c.strategy.c_str(), variant.c_str(), c.offset_mm, trials, successes, rate, c.angle_deg,
                   c.params_text.c_str(), median(times), median(fx), median(fy), median(fz), fz_max, failure.c_str());
     csv << line;
+  }
+  if (!traces_dir.empty()) {
+    std::ofstream index(traces_dir + "/index.csv");
+    index << "file,phase,strategy,variant,offset_mm,angle_deg,params,trial,success,time_s,reason\n";
+    for (size_t k = 0; k < total; ++k) {
+      const Case& c = cases[k / trials];
+      const Outcome& o = outcomes[k];
+      std::string reason = o.reason;
+      for (auto& ch : reason)
+        if (ch == '"') ch = '\'';
+      index << "case-" << k / trials << "-trial-" << k % trials << ".csv," << phase << "," << c.strategy << ","
+            << variant << "," << c.offset_mm << "," << c.angle_deg << ",\"" << c.params_text << "\"," << k % trials
+            << "," << (o.success ? 1 : 0) << "," << o.time << ",\"" << reason << "\"\n";
+    }
+    if (!index) {
+      std::cerr << "cell-eval: cannot write " << traces_dir << "/index.csv" << std::endl;
+      return 1;
+    }
   }
   std::printf("\n%zu trials in %.1f s wall (%d threads): %.2f trials/s, %.1f s simulated, %.1fx real time\n", total,
               wall, jobs, double(total) / wall, sim_total, sim_total / wall);

@@ -83,3 +83,9 @@ gtest_discover_tests(test_scenes PROPERTIES LABELS sim)
 # the simulated cell in one process: a layer of its own (scripts/test -L sim)
 set_tests_properties(test_cell_sim test_in_process_cell test_phase2 test_phase3 test_phase4 test_calibration_procedure
                      test_phase2_learning test_contact_prefilter PROPERTIES LABELS sim)
+
+# docs/paper.md's generator on a short version, and the paper's observations over its trials
+add_test(NAME paper_doc_and_observations
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paper_doc.py $<TARGET_FILE:cell-eval>
+                 $<TARGET_FILE:cell-calibrate> ${PROJECT_SOURCE_DIR}/deploy/config)
+set_tests_properties(paper_doc_and_observations PROPERTIES LABELS claims TIMEOUT 900)
