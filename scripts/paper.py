@@ -292,12 +292,85 @@ def phase2(a, out, trials):
              "%s The paper's torque changed sign 4 times (t = 10, 35, 46 and the end); here Mz (beyond "
              "±0.02 N m) changed sign %s times after the first contact." % (
                  phase2_verdict(tool[0], checks), ", ".join(str(c["torque_sign_changes"]) for c in checks)), "",
-             "Figures 8 and 9 (the reference learnt from such a run and its open-loop replay) are not yet "
-             "made by this script: the replay's figures over 10 learnt references are measured by "
-             "`tests/sim/test_phase2_learning.cpp` (paper: mean Fx %.4f, Fy %.4f N, standard deviations %.3f, "
-             "%.3f N before the final contact)." % (PAPER_REPLAY["mean_fx"], PAPER_REPLAY["mean_fy"],
-                                                    PAPER_REPLAY["std_fx"], PAPER_REPLAY["std_fy"]), ""]
+             ]
     return sec, lines
+
+
+def before_final_contact(tr, threshold=CONTACT_N):
+    """Mean and standard deviation of Fx, Fy before the final contact: the last time the
+    lateral force rose above `threshold` and stayed there to the end (the paper's t = 499)."""
+    end = len(tr["t"])
+    while end > 0 and lateral(tr, end - 1) > threshold:
+        end -= 1
+    if end < 2:
+        return None
+    fx, fy = tr["fx"][:end], tr["fy"][:end]
+    mx, my = sum(fx) / end, sum(fy) / end
+    return {"mean_fx": mx, "mean_fy": my, "std_fx": math.sqrt(sum((v - mx) ** 2 for v in fx) / end),
+            "std_fy": math.sqrt(sum((v - my) ** 2 for v in fy) / end), "t_final_contact": tr["t"][end - 1],
+            "duration": tr["t"][-1]}
+
+
+def learning_replay(a, out, trials):
+    d = os.path.join(a.work, "p2-learnt")
+    run([a.eval, "--phase", "2", "--strategy", "c-surface", "--offset-mm", "1", "--angle-deg", "1", "--trials",
+         str(trials), "--seed", "11", "--follow-learnt", "--follow-param", "mode=0", "--follow-param", "stop_force=3",
+         "--traces", d, "--quiet", "--jobs", "2"])
+    rows = read_csv(os.path.join(d, "index.csv"))
+    runs = []
+    for r in rows:
+        if r["follow_success"] != "1":
+            runs.append({"follow_success": 0, "reason": r["follow_reason"]})
+            continue
+        stem = os.path.join(d, r["file"][:-4])
+        st = before_final_contact(trace(stem + "-follow.csv"))
+        runs.append(dict(st or {}, follow_success=1, reason=r["follow_reason"]))
+    first = rows[0]["file"][:-4]
+    ref = trace(os.path.join(d, first + "-reference.csv"))
+    spline = {k: [v for v, cp in zip(ref[k], ref["control_point"]) if cp == 0] for k in ref}
+    points = {k: [v for v, cp in zip(ref[k], ref["control_point"]) if cp == 1] for k in ref}
+    fig, axes = plt.subplots(3, 1, figsize=(7, 6.6), sharex=True)
+    for ax, (col, scale, unit) in zip(axes, (("x", 1e3, "x [mm]"), ("y", 1e3, "y [mm]"),
+                                             ("theta", 180 / math.pi, "theta [deg]"))):
+        ax.plot(spline["t"], [v * scale for v in spline[col]], lw=1, label="reference (spline)")
+        ax.plot(points["t"], [v * scale for v in points[col]], "o", ms=3, label="control points")
+        ax.set_ylabel(unit)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[-1].set_xlabel("t [s]")
+    fig.suptitle("Figure 8 beside ours: the reference learnt from a C-surface run", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "paper", "fig8_reference.png"), dpi=90)
+    plt.close(fig)
+    plot(os.path.join(out, "paper", "fig9_replay.png"),
+         "Figure 9 beside ours: the reference followed open loop", [("", trace(os.path.join(d, first + "-follow.csv")))],
+         [("force [N]", [("fx", 1, "Fx"), ("fy", 1, "Fy")]), TORQUE])
+    ok = [x for x in runs if x.get("follow_success") and "mean_fx" in x]
+
+    def spread(k):
+        v = [x[k] for x in ok]
+        m = sum(v) / len(v)
+        return m, math.sqrt(sum((x - m) ** 2 for x in v) / len(v))
+    stats = {k: spread(k) for k in ("mean_fx", "mean_fy", "std_fx", "std_fy")} if ok else {}
+    within = bool(ok) and all(abs(stats[k][0]) <= 2 * PAPER_REPLAY[k] for k in PAPER_REPLAY)
+    sec = {"runs": runs, "followed": len(ok), "trials": len(rows), "stats": stats, "within_twice_the_paper": within}
+    lines = ["## The learnt reference and its replay (Figures 8 and 9)", "",
+             "![Figure 8](paper/fig8_reference.png)", "", "![Figure 9](paper/fig9_replay.png)", "",
+             "Each of %d C-surface runs (1 mm, 1° start errors) gives a reference (splines through its quiet "
+             "samples and its last one, `learn` section of the configuration, as cell-learn), followed open "
+             "loop from the same start; %d of %d followed to the end. Before the final contact (the last time "
+             "|Fxy| rose above %.0f N and stayed), over the runs (mean ± spread):" % (len(rows), len(ok), len(rows),
+                                                                                 CONTACT_N), "",
+             "| [N] | the paper (one run) | the cell | within twice the paper's |", "|---|---|---|---|"]
+    for k, name in (("mean_fx", "mean Fx"), ("mean_fy", "mean Fy"), ("std_fx", "std Fx"), ("std_fy", "std Fy")):
+        if ok:
+            lines.append("| %s | %.4f | %.3f ± %.3f | %s |" % (name, PAPER_REPLAY[k], stats[k][0], stats[k][1],
+                                                              "yes" if abs(stats[k][0]) <= 2 * PAPER_REPLAY[k] else "no"))
+    lines += ["", ("**Agrees**: the learnt path stays off the walls: the forces before the final contact are within "
+                   "twice the paper's." if within else
+                   "**Differs**: the forces before the final contact are not all within twice the paper's."), ""]
+    return sec, lines
+
 
 
 def phase2_verdict(tool, checks):
@@ -397,7 +470,8 @@ def main():
           "it again. Our figures use the paper's quantities and units (positions in mm, forces in N, θ in "
           "degrees) against time in seconds.", ""]
     for name, fn in (("calibration", lambda: calibration(a, a.out)), ("phase1", lambda: phase1(a, a.out, a.trials)),
-                     ("phase2", lambda: phase2(a, a.out, a.trials)), ("phase3", lambda: phase3(a, a.out)),
+                     ("phase2", lambda: phase2(a, a.out, a.trials)),
+                     ("learning", lambda: learning_replay(a, a.out, a.trials)), ("phase3", lambda: phase3(a, a.out)),
                      ("phase4", lambda: phase4(a, a.out)), ("claims", lambda: claims(a, a.claims_trials))):
         sec, lines = fn()
         report[name] = sec

@@ -34,7 +34,7 @@ if(CELL_WITH_MUJOCO)
   target_link_libraries(cell-calibrate PRIVATE cell::calibration cell::calibration_procedure cell::evaluation cell::dds)
 
   cell_service(cell-eval cell-eval/main.cpp)
-  target_link_libraries(cell-eval PRIVATE cell::evaluation cell::control Threads::Threads)
+  target_link_libraries(cell-eval PRIVATE cell::evaluation cell::control cell::learning Threads::Threads)
   target_compile_definitions(cell-eval PRIVATE
     CELL_INSTALLED_CONFIG_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cell/config"
     CELL_SOURCE_CONFIG_DIR="${CELL_SOURCE_DEPLOY_DIR}/config"

@@ -29,6 +29,7 @@
 #include "cell/core/log.hpp"
 #include "cell/core/number_text.hpp"
 #include "cell/core/progress.hpp"
+#include "cell/learning/reference_trajectory.hpp"
 #include "cell/evaluation/in_process_cell.hpp"
 #include "cell/sim/cell_sim.hpp"
 
@@ -52,6 +53,9 @@ const char* kUsage =
     "  --timeout S          simulated time limit of one trial (default 90)\n"
     "  --jobs N             worker threads (default: the number of cores)\n"
     "  --csv FILE           write the table as CSV\n"
+    "  --follow-learnt      after each successful trial, learn a reference trajectory from its run\n"
+    "                       (the configuration's learn section, as cell-learn) and follow it from\n"
+    "                       the same start with the follow strategy (--follow-param NAME=VALUE)\n"
     "  --traces DIR         write each trial's record (DIR/case-C-trial-T.csv: t, pose, wrench,\n"
     "                       commanded twist, per tick) and DIR/index.csv (which case, outcome)\n"
     "  --png FILE           plot the success rate against the offset (python3-matplotlib)\n"
@@ -111,14 +115,18 @@ struct Case {
 
 struct Outcome {
   bool success = false;
+  bool followed = false, follow_success = false;  ///< --follow-learnt: the learnt reference followed
+  std::string follow_reason;
   double time = 0.0, sim_time = 0.0;
   Eigen::Vector3d peak_force = Eigen::Vector3d::Zero();
   std::string reason;
 };
 
-/// One trial's record as CSV (DIR/case-C-trial-T.csv), the columns of evaluation::TraceRow.
-void write_trace(const std::string& dir, size_t c, size_t t, const evaluation::Trace& trace) {
-  const std::string path = dir + "/case-" + std::to_string(c) + "-trial-" + std::to_string(t) + ".csv";
+/// One trial's record as CSV (DIR/case-C-trial-T[SUFFIX].csv), the columns of evaluation::TraceRow.
+void write_trace(const std::string& dir, size_t c, size_t t, const std::string& suffix,
+                 const evaluation::Trace& trace) {
+  const std::string path =
+      dir + "/case-" + std::to_string(c) + "-trial-" + std::to_string(t) + suffix + ".csv";
   std::ofstream out(path);
   out << "t,x,y,z,theta,fx,fy,fz,mx,my,mz,vx,vy,vz,wz\n";
   char line[512];
@@ -128,6 +136,36 @@ void write_trace(const std::string& dir, size_t c, size_t t, const evaluation::T
     out << line;
   }
   if (!out) throw std::runtime_error("--traces: cannot write " + path);
+}
+
+/// A learnt reference as CSV (DIR/case-C-trial-T-reference.csv): the spline every 50 ms
+/// (control_point 0), then its control points (1).
+void write_reference(const std::string& dir, size_t c, size_t t, const learning::ReferenceTrajectory& ref) {
+  const std::string path = dir + "/case-" + std::to_string(c) + "-trial-" + std::to_string(t) + "-reference.csv";
+  std::ofstream out(path);
+  out << "t,x,y,z,theta,control_point\n";
+  for (double s = ref.t0(); s <= ref.t_end(); s += 0.05) {
+    const Eigen::Vector4d q = ref.pose(s);
+    out << s << "," << q(0) << "," << q(1) << "," << q(2) << "," << q(3) << ",0\n";
+  }
+  for (const auto& cp : ref.control_points())
+    out << cp.t << "," << cp.pose(0) << "," << cp.pose(1) << "," << cp.pose(2) << "," << cp.pose(3) << ",1\n";
+  if (!out) throw std::runtime_error("--traces: cannot write " + path);
+}
+
+/// A run as cell-learn records it: the tool pose, the force and Mz per tick.
+std::vector<learning::RunSample> run_of(const evaluation::Trace& trace) {
+  std::vector<learning::RunSample> run;
+  run.reserve(trace.size());
+  for (const auto& r : trace) {
+    learning::RunSample s;
+    s.t = r.t;
+    s.pose = Eigen::Vector4d(r.x, r.y, r.z, r.theta);
+    s.force = Eigen::Vector3d(r.fx, r.fy, r.fz);
+    s.torque_z = r.mz;
+    run.push_back(s);
+  }
+  return run;
 }
 
 double median(std::vector<double> v) {
@@ -143,6 +181,8 @@ int main(int argc, char** argv) {
   log_set_min_level(LogLevel::warning);
   int phase = 0;
   std::string variant = "clean", config_path, csv_path, png_path, traces_dir;
+  bool follow_learnt = false;
+  control::NamedValues follow_params;
   std::vector<std::string> strategies;
   std::vector<double> offsets{0.0}, angles{0.0};
   int trials = 20, jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -186,6 +226,13 @@ int main(int argc, char** argv) {
         else sweeps.emplace_back(v.substr(0, eq), parse_spec(v.substr(eq + 1), a));
       } else if (cl.is("--csv")) {
         csv_path = cl.value();
+      } else if (cl.is("--follow-learnt")) {
+        follow_learnt = true;
+      } else if (cl.is("--follow-param")) {
+        const std::string v = cl.value();
+        const auto eq = v.find('=');
+        if (eq == std::string::npos || eq == 0) cl.fail("expected NAME=VALUE, got '" + v + "'");
+        follow_params.emplace_back(v.substr(0, eq), parse_number(v.substr(eq + 1), "--follow-param"));
       } else if (cl.is("--traces")) {
         traces_dir = cl.value();
       } else if (cl.is("--png")) {
@@ -237,6 +284,7 @@ int main(int argc, char** argv) {
         for (double an : angles) cases.push_back({s, o, an, params, text});
 
   evaluation::CellConfig config;
+  learning::LearningParams learn_params;
   Pose start;
   std::shared_ptr<const sim::SceneModel> scene;
   try {
@@ -245,6 +293,11 @@ int main(int argc, char** argv) {
     scene = std::make_shared<const sim::SceneModel>(config.sim.scene_path);
     const ScaraKinematics kin(config.robot);
     start = kin.forward(config.sim.initial_joints);
+    if (follow_learnt) {
+      if (!root.has("learn")) throw ConfigError(config_path + ": --follow-learnt needs a learn section");
+      learn_params = learning::learning_params_from_config(root.section("learn"));
+      control::Parameters::check(control::strategy_parameters("follow"), follow_params, "--follow-param");
+    }
     if (root.has("task")) {
       const auto s = root.section("task").numbers<4>("start", -10.0, 10.0);
       start = Pose(s[0], s[1], s[2], s[3]);
@@ -292,8 +345,30 @@ int main(int argc, char** argv) {
           continue;
         }
         evaluation::Trace trace;
-        const auto r = cell.run_task(c.strategy, c.params, timeout, traces_dir.empty() ? nullptr : &trace);
-        if (!traces_dir.empty()) write_trace(traces_dir, k / trials, k % trials, trace);
+        const bool keep_trace = !traces_dir.empty() || follow_learnt;
+        const auto r = cell.run_task(c.strategy, c.params, timeout, keep_trace ? &trace : nullptr);
+        if (!traces_dir.empty()) write_trace(traces_dir, k / trials, k % trials, "", trace);
+        if (follow_learnt && r.succeeded()) {
+          o.followed = true;
+          try {
+            auto reference = std::make_shared<const learning::ReferenceTrajectory>(
+                learning::learn_reference_trajectory(run_of(trace), learn_params));
+            cell.reset(trial_seed + 1);
+            const auto back = cell.move_to(p, 0.05, 30.0);
+            if (!back.succeeded()) throw std::runtime_error("could not reach the start again: " + back.reason);
+            evaluation::Trace follow;
+            const auto f = cell.run_task("follow", follow_params, timeout, keep_trace ? &follow : nullptr,
+                                         control::StrategyInputs{reference});
+            o.follow_success = f.succeeded();
+            o.follow_reason = f.reason;
+            if (!traces_dir.empty()) {
+              write_trace(traces_dir, k / trials, k % trials, "-follow", follow);
+              write_reference(traces_dir, k / trials, k % trials, *reference);
+            }
+          } catch (const learning::LearningError& e) {
+            o.follow_reason = std::string("learning failed: ") + e.what();
+          }
+        }
         o.success = r.succeeded();
         o.time = r.time;
         o.peak_force = r.peak_force;
@@ -358,7 +433,8 @@ int main(int argc, char** argv) {
   }
   if (!traces_dir.empty()) {
     std::ofstream index(traces_dir + "/index.csv");
-    index << "file,phase,strategy,variant,offset_mm,angle_deg,params,trial,success,time_s,reason\n";
+    index << "file,phase,strategy,variant,offset_mm,angle_deg,params,trial,success,time_s,reason,followed,"
+             "follow_success,follow_reason\n";
     for (size_t k = 0; k < total; ++k) {
       const Case& c = cases[k / trials];
       const Outcome& o = outcomes[k];
@@ -367,7 +443,8 @@ int main(int argc, char** argv) {
         if (ch == '"') ch = '\'';
       index << "case-" << k / trials << "-trial-" << k % trials << ".csv," << phase << "," << c.strategy << ","
             << variant << "," << c.offset_mm << "," << c.angle_deg << ",\"" << c.params_text << "\"," << k % trials
-            << "," << (o.success ? 1 : 0) << "," << o.time << ",\"" << reason << "\"\n";
+            << "," << (o.success ? 1 : 0) << "," << o.time << ",\"" << reason << "\"," << (o.followed ? 1 : 0) << ","
+            << (o.follow_success ? 1 : 0) << ",\"" << o.follow_reason << "\"\n";
     }
     if (!index) {
       std::cerr << "cell-eval: cannot write " << traces_dir << "/index.csv" << std::endl;

@@ -55,14 +55,7 @@ LearnConfig learn_config_from(const ConfigNode& s) {
     dir = (state ? fs::path(state) : fs::current_path()) / dir;
   }
   c.directory = dir;
-  c.params.force_max = s.number_or("force_max", 1.0, 0.0, 1000.0);
-  c.params.torque_max = s.number_or("torque_max", 0.05, 0.0, 100.0);
-  c.params.use_fz = s.boolean_or("use_fz", true);
-  c.params.min_dt = s.number_or("min_dt", 0.5, 0.0, 100.0);
-  c.params.compliance = s.number_or("compliance", 0.0, 0.0, 0.1);
-  c.params.standoff = s.number_or("standoff", 0.0, 0.0, 0.05);
-  c.params.standoff_window = s.number_or("standoff_window", c.params.standoff_window, 0.001, 10.0);
-  c.params.wall_force = s.number_or("wall_force", c.params.wall_force, 0.0, 100.0);
+  c.params = learning::learning_params_from_config(s);
   c.sync_period = s.number_or("sync_period", 0.05, 0.001, 10.0);
   return c;
 }

@@ -7,6 +7,8 @@ observations hold over the random trials:
   - Phase 2 (Figures 5-7): the tool-frame hybrid scheme fails, the C-surface one succeeds;
     the part is in contact almost always (over 90 % of the time after the first contact);
     theta first turns negative, then grows roughly linearly (R^2 > 0.8);
+  - Figures 8 and 9: each learnt reference is followed to its end, and the lateral forces
+    before the final contact are within twice the paper's on average over the runs;
   - Phase 4 (Figure 11): Fx and Fy follow the rotation's sine (R^2 > 0.5 each).
 
   test_paper_doc.py CELL_EVAL CELL_CALIBRATE CONFIG_DIR
@@ -30,7 +32,7 @@ for heading in ("## Sensor-frame calibration (section 2.2)", "## Phase 1", "## P
                 "## The claims"):
     if heading not in md:
         failures.append("paper.md has no section '%s'" % heading)
-for png in ("fig3_phase1_guarded", "fig4_phase1_active_compliance", "fig5_phase2_hybrid_tool", "fig7_phase2_c_surface",
+for png in ("fig8_reference", "fig9_replay", "fig3_phase1_guarded", "fig4_phase1_active_compliance", "fig5_phase2_hybrid_tool", "fig7_phase2_c_surface",
             "fig10_phase3", "fig11_phase4_screw"):
     path = os.path.join(out, "paper", png + ".png")
     if not os.path.exists(path) or open(path, "rb").read(8) != b"\x89PNG\r\n\x1a\n":
@@ -60,6 +62,12 @@ for k, c in enumerate(p2["c_surface"]):
             k, c["theta_min_deg"], c["theta_min_t"]))
     if not c["theta_linear_r2"] > 0.8:
         failures.append("c-surface trial %d: theta after its minimum not linear (R^2 %.2f)" % (k, c["theta_linear_r2"]))
+ln = r["learning"]
+if ln["followed"] != ln["trials"]:
+    failures.append("learnt references followed to the end: %d of %d (%s)" % (
+        ln["followed"], ln["trials"], [x["reason"] for x in ln["runs"]]))
+if not ln["within_twice_the_paper"]:
+    failures.append("the replay's forces before the final contact not within twice the paper's: %s" % ln["stats"])
 p4 = r["phase4"]
 if not (p4["sine_r2_fx"] > 0.5 and p4["sine_r2_fy"] > 0.5):
     failures.append("Phase 4: Fx, Fy not a sine of the rotation (R^2 %.2f, %.2f)" % (p4["sine_r2_fx"], p4["sine_r2_fy"]))

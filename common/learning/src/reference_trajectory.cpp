@@ -330,4 +330,17 @@ ReferenceTrajectory learn_reference_trajectory(const std::vector<RunSample>& run
   return ReferenceTrajectory::from_control_points(std::move(points));
 }
 
+LearningParams learning_params_from_config(const ConfigNode& s) {
+  LearningParams p;
+  p.force_max = s.number_or("force_max", p.force_max, 0.0, 1000.0);
+  p.torque_max = s.number_or("torque_max", p.torque_max, 0.0, 100.0);
+  p.use_fz = s.boolean_or("use_fz", p.use_fz);
+  p.min_dt = s.number_or("min_dt", p.min_dt, 0.0, 100.0);
+  p.compliance = s.number_or("compliance", p.compliance, 0.0, 0.1);
+  p.standoff = s.number_or("standoff", p.standoff, 0.0, 0.05);
+  p.standoff_window = s.number_or("standoff_window", p.standoff_window, 0.001, 10.0);
+  p.wall_force = s.number_or("wall_force", p.wall_force, 0.0, 100.0);
+  return p;
+}
+
 }  // namespace cell::learning

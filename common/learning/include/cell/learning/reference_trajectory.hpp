@@ -34,6 +34,8 @@
 #include <string>
 #include <vector>
 
+#include "cell/core/config.hpp"
+
 namespace cell::learning {
 
 /// Thrown for runs or files the trajectory cannot be built from; what() says why (and where).
@@ -73,6 +75,10 @@ struct LearningParams {
   double standoff_window = 0.5;  ///< [s]
   double wall_force = 0.5;       ///< [N]
 };
+
+/// Reads the learning keys of the `learn` section: force_max, torque_max, use_fz, min_dt,
+/// compliance, standoff, standoff_window, wall_force (all optional). @throw ConfigError
+LearningParams learning_params_from_config(const ConfigNode& section);
 
 struct ControlPoint {
   double t = 0.0;                                  ///< [s]
