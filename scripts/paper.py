@@ -407,15 +407,18 @@ def phase4(a, out):
     tr = r[0]["trace"]
     plot(os.path.join(out, "paper", "fig11_phase4_screw.png"), "Figure 11 beside ours: Phase 4, screwing",
          [("", displaced(tr, ("x", "y", "z")))], [POSITIONS, THETA, FORCES])
-    i0 = first_contact(tr)
-    th, fx, fy = tr["theta"][i0:], tr["fx"][i0:], tr["fy"][i0:]
+    # while it screws: once the rotation passed 5 degrees (the contact and centring before it
+    # are the paper's t = 0-10)
+    turning = [i for i in range(len(tr["t"])) if abs(tr["theta"][i] - tr["theta"][0]) > math.radians(5)]
+    th = [tr["theta"][i] for i in turning]
+    fx, fy = [tr["fx"][i] for i in turning], [tr["fy"][i] for i in turning]
     r2x, r2y = sine_fit_r2(th, fx), sine_fit_r2(th, fy)
     turn = math.degrees(tr["theta"][-1] - tr["theta"][0])
     lines = ["## Phase 4, screwing (Figure 11)", "", "![Figure 11](paper/fig11_phase4_screw.png)", "",
              "| | the paper | the cell |", "|---|---|---|",
              "| rotation | 150°, at a roughly constant speed | %.0f° (%s) |" % (abs(turn), r[0]["reason"]),
              "| Fx, Fy | a sine of the rotation (the robot's axis is off the plug's) | a sine fit of θ explains "
-             "%.0f %% of Fx's and %.0f %% of Fy's variance after contact |" % (100 * r2x, 100 * r2y), "",
+             "%.0f %% of Fx's and %.0f %% of Fy's variance while it screws (past 5°) |" % (100 * r2x, 100 * r2y), "",
              ("**Agrees**: the screwing turns to the rotation limit" if abs(abs(turn) - 150) < 2 else
               "**Differs**: the screwing turned %.0f°, not 150°" % abs(turn))
              + ("; the lateral forces follow the rotation's sine (each fit R² > 0.5)." if min(r2x, r2y) > 0.5 else

@@ -96,6 +96,14 @@ else
 fi
 # the sources the root's apt uses: the same mirror (debootstrap writes only the main suite)
 printf 'deb %s %s main\n' "$mirror" "$suite" >"$root/etc/apt/sources.list"
+# the host's own certificate authorities (/usr/local/share/ca-certificates: a network whose
+# proxy re-signs TLS, as on the machines this runs on): the root's ca-certificates takes them in
+# when scripts/setup installs it, and npm is told to use that store (NODE_EXTRA_CA_CERTS), as
+# the host's is; without them npm ci would meet a certificate it cannot verify
+if compgen -G "/usr/local/share/ca-certificates/*.crt" >/dev/null; then
+  mkdir -p "$root/usr/local/share/ca-certificates"
+  cp /usr/local/share/ca-certificates/*.crt "$root/usr/local/share/ca-certificates/"
+fi
 # dpkg without fsync: the test's root is thrown away, a crash need not leave it consistent
 echo force-unsafe-io >"$root/etc/dpkg/dpkg.cfg.d/cell-test-unsafe-io"
 
@@ -123,6 +131,7 @@ inside() {
   shift
   systemd-nspawn --quiet --register=no --keep-unit --pipe -D "$root" --resolv-conf=copy-host "${binds[@]}" \
     --setenv=DEBIAN_FRONTEND=noninteractive --setenv=HOME=/root --chdir=/src/cell \
+    --setenv=NODE_EXTRA_CA_CERTS=/etc/ssl/certs/ca-certificates.crt \
     /bin/bash -c "$*" >"$log_dir/$name" 2>&1
 }
 
@@ -134,7 +143,7 @@ grep -q "missing .* libfastrtps-dev" "$log_dir/check-before" ||
   { show check-before; fail "scripts/setup --check did not list libfastrtps-dev as missing on a fresh root"; }
 
 begin "scripts/setup"
-inside setup scripts/setup || { show setup; fail "scripts/setup failed (apt's error above)"; }
+inside setup scripts/setup || { show setup; fail "scripts/setup failed (its error above)"; }
 
 begin "scripts/setup --check after setup"
 inside check-after scripts/setup --check || { show check-after; fail "scripts/setup --check still finds packages missing"; }
