@@ -153,21 +153,6 @@ void write_reference(const std::string& dir, size_t c, size_t t, const learning:
   if (!out) throw std::runtime_error("--traces: cannot write " + path);
 }
 
-/// A run as cell-learn records it: the tool pose, the force and Mz per tick.
-std::vector<learning::RunSample> run_of(const evaluation::Trace& trace) {
-  std::vector<learning::RunSample> run;
-  run.reserve(trace.size());
-  for (const auto& r : trace) {
-    learning::RunSample s;
-    s.t = r.t;
-    s.pose = Eigen::Vector4d(r.x, r.y, r.z, r.theta);
-    s.force = Eigen::Vector3d(r.fx, r.fy, r.fz);
-    s.torque_z = r.mz;
-    run.push_back(s);
-  }
-  return run;
-}
-
 double median(std::vector<double> v) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
@@ -352,7 +337,7 @@ int main(int argc, char** argv) {
           o.followed = true;
           try {
             auto reference = std::make_shared<const learning::ReferenceTrajectory>(
-                learning::learn_reference_trajectory(run_of(trace), learn_params));
+                learning::learn_reference_trajectory(evaluation::run_samples(trace), learn_params));
             cell.reset(trial_seed + 1);
             const auto back = cell.move_to(p, 0.05, 30.0);
             if (!back.succeeded()) throw std::runtime_error("could not reach the start again: " + back.reason);

@@ -259,6 +259,22 @@ std::vector<std::vector<uint8_t>> record_known_wrenches(int domain, const std::s
   return sent;
 }
 
+/// `cellctl play FILE` into a second recorder (a SQLite bag): the wrench samples it receives
+/// are `sent`, byte for byte.
+void expect_played_back_identical(int domain, const std::string& file, const std::string& second,
+                                  const std::vector<std::vector<uint8_t>>& sent) {
+  const auto rec2 = spawn_cellctl(domain, {"record", second, "--topics", topics::kWrench, "--wait", "30"},
+                                  second + ".log");
+  const CtlResult play = cellctl(domain, "play " + file + " --wait 20 --rate 2");
+  EXPECT_EQ(play.code, 0) << play.out;
+  std::this_thread::sleep_for(500ms);
+  rec2->signal(SIGTERM);
+  ASSERT_EQ(wait_exit(*rec2, 10s), 0);
+  const auto replayed = blobs(second, topics::kWrench);
+  ASSERT_EQ(replayed.size(), sent.size()) << play.out;
+  for (size_t i = 0; i < sent.size(); ++i) ASSERT_EQ(replayed[i], sent[i]) << "sample " << i;
+}
+
 // Known samples -> record -> file holds exactly their bytes; play -> second recorder holds
 // the same bytes again.
 TEST_F(CellctlTest, RecordingPlayedBackIsByteIdentical) {
@@ -271,17 +287,7 @@ TEST_F(CellctlTest, RecordingPlayedBackIsByteIdentical) {
   EXPECT_EQ(sql(first, "SELECT type_name FROM topics"), "cell::msg::Wrench");
   EXPECT_GT(std::stoi(sql(first, "SELECT length(type_object) FROM topics")), 0);
 
-  // play into a second recorder
-  const auto rec2 = spawn_cellctl(domain_, {"record", second, "--topics", topics::kWrench, "--wait", "30"},
-                                   log_dir() + "/record2.log");
-  const CtlResult play = cellctl(domain_, "play " + first + " --wait 20 --rate 2");
-  EXPECT_EQ(play.code, 0) << play.out;
-  std::this_thread::sleep_for(500ms);
-  rec2->signal(SIGTERM);
-  ASSERT_EQ(wait_exit(*rec2, 10s), 0);
-  const auto replayed = blobs(second, topics::kWrench);
-  ASSERT_EQ(replayed.size(), sent.size()) << play.out;
-  for (size_t i = 0; i < sent.size(); ++i) ASSERT_EQ(replayed[i], sent[i]) << "sample " << i;
+  expect_played_back_identical(domain_, first, second, sent);
 }
 
 TEST_F(CellctlTest, KilledRecorderLeavesAReadableDatabase) {
@@ -348,16 +354,7 @@ TEST_F(CellctlTest, McapRecordingReadsBackByteIdenticalInTheReferenceReaderAndPl
     ASSERT_EQ(d.messages[i].second, sent[i]) << "message " << i;
   }
 
-  const auto rec2 = spawn_cellctl(domain_, {"record", second, "--topics", topics::kWrench, "--wait", "30"},
-                                  log_dir() + "/record2.log");
-  const CtlResult play = cellctl(domain_, "play " + file + " --wait 20 --rate 2");
-  EXPECT_EQ(play.code, 0) << play.out;
-  std::this_thread::sleep_for(500ms);
-  rec2->signal(SIGTERM);
-  ASSERT_EQ(wait_exit(*rec2, 10s), 0);
-  const auto replayed = blobs(second, topics::kWrench);
-  ASSERT_EQ(replayed.size(), sent.size()) << play.out;
-  for (size_t i = 0; i < sent.size(); ++i) ASSERT_EQ(replayed[i], sent[i]) << "sample " << i;
+  expect_played_back_identical(domain_, file, second, sent);
 }
 
 // Every topic of a running cell in one MCAP file: each schema (the type's OMG IDL, read from

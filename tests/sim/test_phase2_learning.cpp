@@ -45,19 +45,6 @@ learning::LearningParams learning_params() {
   return params;
 }
 
-std::vector<learning::RunSample> to_run(const Trace& trace) {
-  std::vector<learning::RunSample> run;
-  for (const auto& r : trace) {
-    learning::RunSample s;
-    s.t = r.t;
-    s.pose = Eigen::Vector4d(r.x, r.y, r.z, r.theta);
-    s.force = Eigen::Vector3d(r.fx, r.fy, r.fz);
-    s.torque_z = r.mz;
-    run.push_back(s);
-  }
-  return run;
-}
-
 struct Stats {
   double mean_fx, mean_fy, std_fx, std_fy;
   size_t n;
@@ -103,7 +90,7 @@ TEST(Phase2Learning, AReferenceLearntFromACSurfaceRunIsFollowedOpenLoopWithSmall
 
   const learning::LearningParams params = learning_params();
   auto reference = std::make_shared<const learning::ReferenceTrajectory>(
-      learning::learn_reference_trajectory(to_run(first), params));
+      learning::learn_reference_trajectory(run_samples(first), params));
   ASSERT_GE(reference->control_points().size(), 4u);
   {
     std::ofstream f(std::string(CELL_TEST_OUTPUT_DIR) + "/phase2_reference.csv");
@@ -168,7 +155,7 @@ TEST(Phase2Learning, TenReferencesLearntFromRandomStartsStayOffTheWalls) {
     const TaskResult learnt_from = cell.run_task("c-surface", {}, 120.0, &first);
     ASSERT_TRUE(learnt_from.succeeded()) << learnt_from.reason;
     auto reference = std::make_shared<const learning::ReferenceTrajectory>(
-        learning::learn_reference_trajectory(to_run(first), params));
+        learning::learn_reference_trajectory(run_samples(first), params));
     cell.reset_pose(kSeed + 200 + k, start);
     const TaskResult r = cell.run_task("follow", {{"mode", 0}, {"stop_force", 3.0}}, 120.0, &follow,
                                        control::StrategyInputs{reference});

@@ -5,6 +5,20 @@
 
 namespace cell::evaluation {
 
+std::vector<learning::RunSample> run_samples(const Trace& trace) {
+  std::vector<learning::RunSample> run;
+  run.reserve(trace.size());
+  for (const auto& r : trace) {
+    learning::RunSample s;
+    s.t = r.t;
+    s.pose = Eigen::Vector4d(r.x, r.y, r.z, r.theta);
+    s.force = Eigen::Vector3d(r.fx, r.fy, r.fz);
+    s.torque_z = r.mz;
+    run.push_back(s);
+  }
+  return run;
+}
+
 CellConfig cell_config_from_file(const std::string& path) {
   const ConfigNode root = load_cell_config(path);
   CellConfig c;

@@ -27,6 +27,7 @@
 #include "cell/control/strategy.hpp"
 #include "cell/control/task_runner.hpp"
 #include "cell/kinematics/scara.hpp"
+#include "cell/learning/reference_trajectory.hpp"
 #include "cell/motion/servo.hpp"
 #include "cell/sensing/wrench_pipeline.hpp"
 #include "cell/sim/cell_sim.hpp"
@@ -58,6 +59,10 @@ struct TraceRow {
   double vx, vy, vz, wz;          ///< [m/s, rad/s] commanded twist
 };
 using Trace = std::vector<TraceRow>;
+
+/// A trace as cell-learn records a run (tool pose, force, Mz per tick): what a reference
+/// trajectory is learnt from.
+std::vector<learning::RunSample> run_samples(const Trace& trace);
 
 using control::TaskState;
 using control::to_string;
