@@ -16,6 +16,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "cell/core/atomic_file.hpp"
 #include "cell/core/config.hpp"
 
 namespace cell::calibration {
@@ -404,43 +405,10 @@ void write_sensor_yaw(const std::string& config_path, double alpha_deg) {
   struct stat st {};
   if (::stat(target.c_str(), &st) != 0)
     throw ConfigError(config_path + ": cannot stat: " + std::strerror(errno));
-  std::string tmp = target.string() + ".tmp.XXXXXX";
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0)
-    throw ConfigError(config_path + ": cannot create a temporary file beside it: " +
-                      std::strerror(errno));
-  auto fail = [&](const std::string& what) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw ConfigError(config_path + ": " + what + ": " + std::strerror(err));
-  };
-  std::size_t done = 0;
-  while (done < out.size()) {
-    const ssize_t w = ::write(fd, out.data() + done, out.size() - done);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      fail("cannot write the temporary file");
-    }
-    done += std::size_t(w);
-  }
-  if (::fchmod(fd, st.st_mode & 07777) != 0) fail("cannot set the temporary file's mode");
-  if (::fsync(fd) != 0) fail("cannot flush the temporary file");
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw ConfigError(config_path + ": cannot close the temporary file: " + std::strerror(err));
-  }
-  if (::rename(tmp.c_str(), target.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw ConfigError(config_path + ": cannot replace the file: " + std::strerror(err));
-  }
-  // make the rename itself durable
-  const int dir = ::open(target.parent_path().c_str(), O_RDONLY | O_DIRECTORY);
-  if (dir >= 0) {
-    ::fsync(dir);
-    ::close(dir);
+  try {
+    write_file_atomically(target.string(), out, st.st_mode);
+  } catch (const AtomicWriteError& e) {
+    throw ConfigError(config_path + " (" + e.what() + ")");
   }
 }
 

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <unsupported/Eigen/Splines>
 
+#include "cell/core/atomic_file.hpp"
 #include "cell/core/number_text.hpp"
 
 namespace cell::learning {
@@ -188,26 +189,10 @@ std::string ReferenceTrajectory::to_text() const {
 }
 
 void ReferenceTrajectory::save_file(const std::string& path) const {
-  const std::string text = to_text();
-  std::string tmp = path + ".tmp.XXXXXX";
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0)
-    throw LearningError(path + ": cannot create a temporary file beside it: " +
-                        std::strerror(errno));
-  std::size_t done = 0;
-  bool ok = true;
-  while (ok && done < text.size()) {
-    const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
-    if (w < 0 && errno == EINTR) continue;
-    if (w < 0) ok = false; else done += std::size_t(w);
-  }
-  ok = ok && ::fchmod(fd, 0644) == 0 && ::fsync(fd) == 0;
-  const int err = errno;
-  ok = (::close(fd) == 0) && ok;
-  if (!ok || ::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = ok ? errno : err;
-    ::unlink(tmp.c_str());
-    throw LearningError(path + ": cannot write: " + std::strerror(e));
+  try {
+    write_file_atomically(path, to_text(), 0644);
+  } catch (const AtomicWriteError& e) {
+    throw LearningError(e.what());
   }
 }
 
