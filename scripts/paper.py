@@ -133,6 +133,17 @@ def linear_fit_r2(xs, ys):
     return slope, sxy * sxy / (sxx * syy)
 
 
+def moving_average(v, n):
+    """Mean over the last n samples (fewer at the start)."""
+    out, acc = [], 0.0
+    for i, x in enumerate(v):
+        acc += x
+        if i >= n:
+            acc -= v[i - n]
+        out.append(acc / min(i + 1, n))
+    return out
+
+
 def sine_fit_r2(theta, f):
     """R^2 of f ~ a sin(theta) + b cos(theta) + c, least squares (3x3 normal equations)."""
     rows = [(math.sin(t), math.cos(t), 1.0) for t in theta]
@@ -402,29 +413,40 @@ def phase3(a, out):
     return {"success": int(r[0]["success"]), "final_fz": tr["fz"][-1]}, lines
 
 
-def phase4(a, out):
-    r = evaluate(a, "p4", ["--phase", "4", "--strategy", "screw", "--offset-mm", "1"], 1, 9)
-    tr = r[0]["trace"]
+def phase4(a, out, trials):
+    rs = evaluate(a, "p4", ["--phase", "4", "--strategy", "screw", "--offset-mm", "1"], trials, 9)
+    tr = rs[0]["trace"]
     plot(os.path.join(out, "paper", "fig11_phase4_screw.png"), "Figure 11 beside ours: Phase 4, screwing",
          [("", displaced(tr, ("x", "y", "z")))], [POSITIONS, THETA, FORCES])
-    # while it screws: once the rotation passed 5 degrees (the contact and centring before it
-    # are the paper's t = 0-10)
-    turning = [i for i in range(len(tr["t"])) if abs(tr["theta"][i] - tr["theta"][0]) > math.radians(5)]
-    th = [tr["theta"][i] for i in turning]
-    fx, fy = [tr["fx"][i] for i in turning], [tr["fy"][i] for i in turning]
-    r2x, r2y = sine_fit_r2(th, fx), sine_fit_r2(th, fy)
-    turn = math.degrees(tr["theta"][-1] - tr["theta"][0])
+    fits = []
+    for r in rs:
+        t = r["trace"]
+        # while it screws: once the rotation passed 5 degrees (the contact and centring before it
+        # are the paper's t = 0-10)
+        turning = [i for i in range(len(t["t"])) if abs(t["theta"][i] - t["theta"][0]) > math.radians(5)]
+        th = [t["theta"][i] for i in turning]
+        # over 50 ms (50 ticks): the contacts' chatter spikes by a few N for a tick or two
+        fx, fy = moving_average(t["fx"], 50), moving_average(t["fy"], 50)
+        fits.append({"success": int(r["success"]), "rotation_deg": math.degrees(t["theta"][-1] - t["theta"][0]),
+                     "sine_r2_fx": sine_fit_r2(th, [fx[i] for i in turning]),
+                     "sine_r2_fy": sine_fit_r2(th, [fy[i] for i in turning]), "reason": r["reason"]})
+    r2 = [min(f["sine_r2_fx"], f["sine_r2_fy"]) for f in fits]
+    turns = [abs(f["rotation_deg"]) for f in fits]
+    sine = all(v > 0.5 for v in r2)
+    limit = all(abs(v - 150) < 2 for v in turns)
     lines = ["## Phase 4, screwing (Figure 11)", "", "![Figure 11](paper/fig11_phase4_screw.png)", "",
-             "| | the paper | the cell |", "|---|---|---|",
-             "| rotation | 150°, at a roughly constant speed | %.0f° (%s) |" % (abs(turn), r[0]["reason"]),
+             "| | the paper | the cell (%d trials, 1 mm start error) |" % len(fits), "|---|---|---|",
+             "| rotation | 150°, at a roughly constant speed | %.0f° to %.0f° (e.g. %s) |" % (
+                 min(turns), max(turns), fits[0]["reason"]),
              "| Fx, Fy | a sine of the rotation (the robot's axis is off the plug's) | a sine fit of θ explains "
-             "%.0f %% of Fx's and %.0f %% of Fy's variance while it screws (past 5°) |" % (100 * r2x, 100 * r2y), "",
-             ("**Agrees**: the screwing turns to the rotation limit" if abs(abs(turn) - 150) < 2 else
-              "**Differs**: the screwing turned %.0f°, not 150°" % abs(turn))
-             + ("; the lateral forces follow the rotation's sine (each fit R² > 0.5)." if min(r2x, r2y) > 0.5 else
-                "; **differs**: the lateral forces follow the rotation's sine only partly (R² %.2f, %.2f)." % (r2x, r2y)),
+             "at least %.0f %% of the variance of Fx and of Fy (50 ms averages) while it screws (past 5°), in every "
+             "trial |" % (100 * min(r2)), "",
+             ("**Agrees**: the screwing turns to the rotation limit" if limit else
+              "**Differs**: the screwing did not always turn to 150°")
+             + ("; the lateral forces follow the rotation's sine (each fit R² > 0.5)." if sine else
+                "; **differs**: the lateral forces follow the rotation's sine only partly (R² down to %.2f)." % min(r2)),
              ""]
-    return {"success": int(r[0]["success"]), "rotation_deg": turn, "sine_r2_fx": r2x, "sine_r2_fy": r2y}, lines
+    return {"trials": fits, "sine_in_every_trial": sine, "rotation_limit_in_every_trial": limit}, lines
 
 
 def claims(a, trials):
@@ -475,7 +497,7 @@ def main():
     for name, fn in (("calibration", lambda: calibration(a, a.out)), ("phase1", lambda: phase1(a, a.out, a.trials)),
                      ("phase2", lambda: phase2(a, a.out, a.trials)),
                      ("learning", lambda: learning_replay(a, a.out, a.trials)), ("phase3", lambda: phase3(a, a.out)),
-                     ("phase4", lambda: phase4(a, a.out)), ("claims", lambda: claims(a, a.claims_trials))):
+                     ("phase4", lambda: phase4(a, a.out, a.trials)), ("claims", lambda: claims(a, a.claims_trials))):
         sec, lines = fn()
         report[name] = sec
         md += lines

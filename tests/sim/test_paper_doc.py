@@ -9,7 +9,8 @@ observations hold over the random trials:
     theta first turns negative, then grows roughly linearly (R^2 > 0.8);
   - Figures 8 and 9: each learnt reference is followed to its end, and the lateral forces
     before the final contact are within twice the paper's on average over the runs;
-  - Phase 4 (Figure 11): Fx and Fy follow the rotation's sine (R^2 > 0.5 each).
+  - Phase 4 (Figure 11): each trial screws, and Fx and Fy follow the rotation's sine
+    (R^2 > 0.5 each).
 
   test_paper_doc.py CELL_EVAL CELL_CALIBRATE CONFIG_DIR
 """
@@ -68,9 +69,12 @@ if ln["followed"] != ln["trials"]:
         ln["followed"], ln["trials"], [x["reason"] for x in ln["runs"]]))
 if not ln["within_twice_the_paper"]:
     failures.append("the replay's forces before the final contact not within twice the paper's: %s" % ln["stats"])
-p4 = r["phase4"]
-if not (p4["sine_r2_fx"] > 0.5 and p4["sine_r2_fy"] > 0.5):
-    failures.append("Phase 4: Fx, Fy not a sine of the rotation (R^2 %.2f, %.2f)" % (p4["sine_r2_fx"], p4["sine_r2_fy"]))
+for k, f in enumerate(r["phase4"]["trials"]):
+    if not (f["sine_r2_fx"] > 0.5 and f["sine_r2_fy"] > 0.5):
+        failures.append("Phase 4 trial %d: Fx, Fy not a sine of the rotation (R^2 %.2f, %.2f)" % (
+            k, f["sine_r2_fx"], f["sine_r2_fy"]))
+    if not f["success"]:
+        failures.append("Phase 4 trial %d failed: %s" % (k, f["reason"]))
 for f in failures:
     print("FAILED: " + f)
 if not failures:
