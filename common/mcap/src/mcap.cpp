@@ -141,26 +141,19 @@ class Cursor {
     v = p_[i_++];
     return true;
   }
-  bool u16(uint16_t& v) {
-    if (remaining() < 2) return false;
-    v = static_cast<uint16_t>(p_[i_] | (p_[i_ + 1] << 8));
-    i_ += 2;
+  // little endian, whatever the host's order
+  template <class T>
+  bool le(T& v) {
+    if (remaining() < sizeof(T)) return false;
+    uint64_t x = 0;
+    for (int k = int(sizeof(T)) - 1; k >= 0; --k) x = (x << 8) | p_[i_ + size_t(k)];
+    v = static_cast<T>(x);
+    i_ += sizeof(T);
     return true;
   }
-  bool u32(uint32_t& v) {
-    if (remaining() < 4) return false;
-    v = 0;
-    for (int k = 3; k >= 0; --k) v = (v << 8) | p_[i_ + k];
-    i_ += 4;
-    return true;
-  }
-  bool u64(uint64_t& v) {
-    if (remaining() < 8) return false;
-    v = 0;
-    for (int k = 7; k >= 0; --k) v = (v << 8) | p_[i_ + k];
-    i_ += 8;
-    return true;
-  }
+  bool u16(uint16_t& v) { return le(v); }
+  bool u32(uint32_t& v) { return le(v); }
+  bool u64(uint64_t& v) { return le(v); }
   bool str(std::string& s) {
     uint32_t n = 0;
     if (!u32(n) || n > remaining()) return false;
