@@ -57,7 +57,7 @@ using namespace cell;
 namespace {
 
 const char* kUsage =
-    "usage: cellctl [--domain N] [--profiles FILE] [--identity NAME|DIR] COMMAND ...\n"
+    "usage: cellctl [--domain N] [--profiles FILE] [--identity NAME|DIR] [--connect-timeout S] COMMAND ...\n"
     "commands:\n"
     "  task STRATEGY [NAME=VALUE ...] [--csv FILE] [--timeout S] [--id N]\n"
     "  tare\n"
@@ -74,13 +74,17 @@ const char* kUsage =
     "  bridge [--port N (8765; 0: any free)] [--address IP (127.0.0.1)] [--topics A,B,...]\n"
     "         [--max-backlog-mb M (4)] [--allow-publish (clients may write cell/task/request)]\n"
     "the domain defaults to $CELL_DOMAIN or 0; with DDS-Security ($CELL_SECURITY_DIR) the identity\n"
-    "defaults to $CELL_IDENTITY or operator (monitor: read only; see docs/security.md)";
+    "defaults to $CELL_IDENTITY or operator (monitor: read only; see docs/security.md); task, tare and\n"
+    "learn wait --connect-timeout seconds (10) for the service that answers them";
 
 struct Options {
   int domain = 0;
   std::string profiles;
   std::string command;
   std::vector<std::string> rest;
+  // how long task, tare and learn wait for their service to match: DDS-Security's
+  // handshakes make a new participant's discovery slower on a loaded host
+  std::chrono::milliseconds connect_timeout{10000};
 };
 
 [[noreturn]] void usage_error(const std::string& what) {
@@ -96,6 +100,10 @@ Options parse(int argc, char** argv) {
       if (cl.shared()) continue;
       if (cl.is("--identity")) {
         setenv("CELL_IDENTITY", cl.value().c_str(), 1);  // read by every participant cellctl makes
+        continue;
+      }
+      if (cl.is("--connect-timeout")) {
+        o.connect_timeout = std::chrono::milliseconds(static_cast<int64_t>(cl.number(0.001, 3600) * 1000));
         continue;
       }
       if (cl.arg().empty() || cl.arg()[0] == '-') cl.unknown();
@@ -161,7 +169,7 @@ int cmd_task(const Options& o) {
   cell::dds::TaskClient tasks(participant);
   cell::dds::Reader<msg::WrenchPubSubType> wrenches(participant, topics::kWrench, qos::kStreamReader);
   cell::dds::Reader<msg::RobotStatePubSubType> states(participant, topics::kRobotState, qos::kStreamReader);
-  if (!tasks.wait_for_controller(std::chrono::seconds(10), [] { return !stop_requested(); })) {
+  if (!tasks.wait_for_controller(o.connect_timeout, [] { return !stop_requested(); })) {
     std::cerr << "cellctl: no cell-force on domain " << o.domain << " (nothing reads " << topics::kTaskRequest
               << ")" << std::endl;
     return 2;
@@ -241,7 +249,7 @@ int cmd_learn(const Options& o) {
   cell::dds::Participant participant(o.domain, "cellctl", o.profiles);
   cell::dds::Reader<msg::LearnStatusPubSubType> statuses(participant, topics::kLearnStatus, qos::kStatusReader);
   cell::dds::Writer<msg::LearnRequestPubSubType> requests(participant, topics::kLearnRequest, qos::kRequestWriter);
-  if (!wait_matched(requests, std::chrono::seconds(10))) {
+  if (!wait_matched(requests, o.connect_timeout)) {
     std::cerr << "cellctl: no cell-learn on domain " << o.domain << std::endl;
     return 2;
   }
@@ -271,7 +279,7 @@ int cmd_learn(const Options& o) {
 int cmd_tare(const Options& o) {
   cell::dds::Participant participant(o.domain, "cellctl", o.profiles);
   cell::dds::Writer<msg::SensorRequestPubSubType> w(participant, topics::kSensorRequest, qos::kRequestWriter);
-  if (!wait_matched(w, std::chrono::seconds(10))) {
+  if (!wait_matched(w, o.connect_timeout)) {
     std::cerr << "cellctl: no cell-sensor on domain " << o.domain << std::endl;
     return 2;
   }

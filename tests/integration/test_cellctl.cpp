@@ -390,6 +390,20 @@ TEST_F(CellctlTest, KilledMcapRecorderLeavesAFileReadableUpToItsLastChunk) {
   EXPECT_NE(play.out.find("ends before its summary"), std::string::npos) << play.out;
 }
 
+TEST_F(CellctlTest, ARequestWithNoServiceToAnswerItNamesTheServiceAndExitsWith2) {
+  // nothing runs on this domain: each verb waits --connect-timeout, then says whom it missed
+  for (const auto& [args, service] : {std::pair<std::string, std::string>{"task move x=0.55 y=0 z=0.1 theta=0", "cell-force"},
+                                      {"tare", "cell-sensor"}, {"learn 7", "cell-learn"}}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const CtlResult r = cellctl(domain_, "--connect-timeout 0.5 " + args);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.code, 2) << "cellctl " << args << ":\n" << r.out;
+    EXPECT_NE(r.out.find("no " + service + " on domain " + std::to_string(domain_)), std::string::npos)
+        << "cellctl " << args << ":\n" << r.out;
+    EXPECT_LT(s, 8.0) << "cellctl " << args << " waited past its --connect-timeout of 0.5 s";
+  }
+}
+
 TEST_F(CellctlTest, BadUsageExitsWith2) {
   const std::string missing = log_dir() + "/missing.sqlite";
   for (const std::string& args :
@@ -403,6 +417,8 @@ TEST_F(CellctlTest, BadUsageExitsWith2) {
     EXPECT_EQ(r.code, 2) << "cellctl " << args << ":\n" << r.out;
     EXPECT_NE(r.out.find("cellctl: "), std::string::npos) << "cellctl " << args << ":\n" << r.out;
   }
+  EXPECT_EQ(cellctl(domain_, "--connect-timeout 0 tare").code, 2);
+  EXPECT_EQ(cellctl(domain_, "--connect-timeout x tare").code, 2);
   // an existing file is never overwritten
   const std::string existing = log_dir() + "/existing.sqlite";
   std::ofstream(existing) << "x";

@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <fstream>
@@ -83,6 +84,56 @@ class FakeCalibration {
   std::thread thread_;
 };
 
+/// Holds a socket with SO_TIMESTAMPNS and waits until the kernel stamps datagrams when they
+/// arrive. The first such socket on a host turns receive stamping on through deferred work
+/// (net_enable_timestamp); a datagram that arrives before it ran is stamped when read, which
+/// on a loaded machine made the driver's first records look read-stamped.
+class KernelReceiveStamps {
+ public:
+  KernelReceiveStamps() {
+    fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    const int on = 1;
+    EXPECT_EQ(setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on), 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    EXPECT_EQ(bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    socklen_t len = sizeof a;
+    getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (std::chrono::steady_clock::now() < until) {
+      const uint8_t probe = 0;
+      sendto(fd_, &probe, 1, 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (probe_stamped_on_receipt(10000000)) return;
+    }
+    ADD_FAILURE() << "the kernel does not stamp received datagrams (SO_TIMESTAMPNS) within 10 s";
+  }
+  ~KernelReceiveStamps() { ::close(fd_); }
+
+ private:
+  // true when the probe's kernel stamp is at least `age_ns` older than now
+  bool probe_stamped_on_receipt(int64_t age_ns) {
+    uint8_t buffer[4];
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+    iovec iov{buffer, sizeof buffer};
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+    if (recvmsg(fd_, &msg, MSG_DONTWAIT) < 0) return false;
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c))
+      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+        timespec ts;
+        std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+        return realtime_ns() - (int64_t(ts.tv_sec) * 1000000000LL + ts.tv_nsec) >= age_ns;
+      }
+    return false;
+  }
+  int fd_ = -1;
+};
+
 netft::Config config_for(const FakeNetFt& fake) {
   netft::Config c;
   c.address = "127.0.0.1";
@@ -99,6 +150,7 @@ std::array<int32_t, 6> counts_of(int k) { return {1000000 * k, -500000, 250000, 
 }  // namespace
 
 TEST(NetFtDriver, StartsTheStreamAndReadsScaledReadingsInOrder) {
+  const KernelReceiveStamps stamping;
   FakeNetFt fake;
   std::thread device([&] {
     const auto request = fake.wait_request(std::chrono::seconds(5));

@@ -171,7 +171,7 @@ stop() {  # stop NAME...: SIGTERM, and each must exit 0
 }
 ctl_b() {  # cellctl on host B
   in_host "$nsB" "$work/shm-b" env CELL_DOMAIN="$domain" CELL_CONFIG="$config" CELL_SECURITY_DIR="$(secure_dir "$nsB")" \
-    "$build/services/cellctl" --profiles "$work/$profile-b.xml" "$@"
+    "$build/services/cellctl" --profiles "$work/$profile-b.xml" --connect-timeout 60 "$@"
 }
 stat_b() { ip netns exec "$nsB" cat "/sys/class/net/vethB/statistics/$1"; }
 # IP multicast packets sent in namespace NS (IpExt OutMcastPkts; veth counts no multicast)
