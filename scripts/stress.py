@@ -87,7 +87,7 @@ def main():
     p.add_argument("--build", default=os.path.join(ROOT, "build"), help="build tree (default build/)")
     p.add_argument("--cycles", type=int, default=200, help="starts and stops of the cell (default 200)")
     p.add_argument("--config", default=os.path.join(ROOT, "deploy", "config", "cell-sim.yaml"))
-    p.add_argument("--profiles", help="DDS profiles (default: the services' default, deploy/dds/profiles.xml)")
+    p.add_argument("--profiles", help="DDS profiles (default: the services' default, BUILD/deploy/dds/profiles.xml)")
     p.add_argument("--domain", type=int, default=None, help="the one domain of every cycle (default from the pid)")
     p.add_argument("--out", default=os.path.join(ROOT, "out", "stress"))
     p.add_argument("--json", help="write every cycle's record to this file")

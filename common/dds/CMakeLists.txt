@@ -14,7 +14,7 @@ target_link_libraries(cell_dds PUBLIC cell::msgs cell::core cell::dds_security f
                       PRIVATE tinyxml2::tinyxml2 $<BUILD_INTERFACE:cell::warnings>)
 target_compile_definitions(cell_dds PRIVATE
   CELL_INSTALLED_PROFILES="${CMAKE_INSTALL_FULL_DATADIR}/cell/dds/profiles.xml"
-  CELL_SOURCE_PROFILES="${CELL_SOURCE_DEPLOY_DIR}/dds/profiles.xml")
+  CELL_BUILD_PROFILES="${CELL_BUILD_PROFILES_DIR}/profiles.xml")
 add_library(cell::dds ALIAS cell_dds)
 
 # the IDL types <-> the domain types, for every service and tool

@@ -43,7 +43,7 @@ set(install_units ${CMAKE_CURRENT_BINARY_DIR}/install)
 cell_generate_units(${install_units} ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/cell
                     /etc/cell/cell.env ${CMAKE_INSTALL_FULL_DATADIR}/cell/dds)
 cell_generate_units(${CMAKE_CURRENT_BINARY_DIR}/test ${CMAKE_BINARY_DIR}/services ${CELL_SOURCE_DEPLOY_DIR}
-                    ${CMAKE_CURRENT_BINARY_DIR}/test/cell.env ${CELL_SECURE_PROFILES_DIR})
+                    ${CMAKE_CURRENT_BINARY_DIR}/test/cell.env ${CELL_BUILD_PROFILES_DIR})
 
 install(FILES ${install_units}/cell.target DESTINATION lib/systemd/system)
 foreach(SERVICE ${CELL_SERVICES})

@@ -1,6 +1,6 @@
 // cell-bench: the performance benchmark of the cell (issue 7). A program, not a test.
 //
-// For each transport (default: deploy/dds/profiles.xml as is, UDPv4 on the loopback; shm:
+// For each transport (default: BUILD/deploy/dds/profiles.xml as is, UDPv4 on the loopback; shm:
 // the same profiles over Fast DDS's shared-memory transport instead) it
 //   1. measures the floors: a bare Fast DDS ping-pong between this process and a copy of
 //      it (--pingpong-peer) with the cell's own sample types and QoS profiles (a Wrench
@@ -99,7 +99,7 @@ const char* kUsage =
     "  --cyclictest-loops N  1 kHz wake-ups measured by cyclictest (default 10000)\n"
     "  --settle-time S       active-compliance pressing time per task [s] (default 10)\n"
     "  --config FILE         cell configuration (default deploy/config/cell-sim.yaml)\n"
-    "  --profiles FILE       DDS profiles of the default run (default deploy/dds/profiles.xml)\n"
+    "  --profiles FILE       DDS profiles of the default run (default BUILD/deploy/dds/profiles.xml)\n"
     "  --services DIR        where the service executables are (default: this program's dir)\n"
     "  --out DIR             logs, derived profiles, samples (default out/bench)\n"
     "  --png FILE            latency histogram (needs /usr/bin/python3 with matplotlib)\n"
@@ -254,10 +254,10 @@ std::string self_exe() {
   return ec ? std::string() : p.string();
 }
 
-/// The repository root: the first ancestor of `from` that holds deploy/dds/profiles.xml.
+/// The repository root: the first ancestor of `from` that holds deploy/config/cell-sim.yaml.
 std::string find_root(const fs::path& from) {
   for (fs::path p = from; !p.empty() && p != p.root_path(); p = p.parent_path())
-    if (fs::exists(p / "deploy" / "dds" / "profiles.xml")) return p.string();
+    if (fs::exists(p / "deploy" / "config" / "cell-sim.yaml")) return p.string();
   return {};
 }
 
@@ -1085,13 +1085,14 @@ int main(int argc, char** argv) {
   base.exe = exe;
   base.services_dir = fs::path(exe).parent_path().string();
   base.config = root.empty() ? "" : root + "/deploy/config/cell-sim.yaml";
-  base.profiles = root.empty() ? "" : root + "/deploy/dds/profiles.xml";
+  // the profiles are generated into the build tree (deploy/dds/CMakeLists.txt)
+  const fs::path build_profiles = fs::path(exe).parent_path().parent_path() / "deploy/dds";
+  base.profiles = (build_profiles / "profiles.xml").string();
   base.out_dir = root.empty() ? "out/bench" : root + "/out/bench";
   std::string png, plotter = root.empty() ? "" : root + "/scripts/bench_plot.py";
   std::vector<std::string> transports = {"default", "shm", "real"};
   std::map<std::string, std::string> named_profiles;  // NAME=FILE transports
-  // the secure profiles are generated into the build tree (deploy/dds/CMakeLists.txt)
-  std::string secure_profiles = (fs::path(exe).parent_path().parent_path() / "deploy/dds/profiles-secure.xml").string();
+  std::string secure_profiles = (build_profiles / "profiles-secure.xml").string();
   long cyclictest_loops = 10000;
   bool json = false;
   int rounds = 1;
@@ -1204,8 +1205,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     fs::remove_all(security_dir, ec);
-    const std::string quiet = " >'" + log + "' 2>&1";
-    if (std::system((pki + " init '" + security_dir + "' --cell bench" + quiet).c_str()) != 0 ||
+    const std::string to_log = " >'" + log + "' 2>&1";
+    if (std::system((pki + " init '" + security_dir + "' --cell bench" + to_log).c_str()) != 0 ||
         std::system((pki + " issue '" + security_dir + "' cell-bench --role bench >>'" + log + "' 2>&1").c_str()) != 0 ||
         std::system((pki + " issue '" + security_dir + "' cell-bench-peer --role bench >>'" + log + "' 2>&1").c_str()) != 0) {
       std::cerr << "cell-bench: cell-pki failed, see " << log << std::endl;

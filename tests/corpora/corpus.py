@@ -27,7 +27,6 @@ import yaml
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 CELL_YAML = os.path.join(ROOT, "deploy", "config", "cell-sim.yaml")
-PROFILES = os.path.join(ROOT, "deploy", "dds", "profiles.xml")
 
 # the service that reads each section of the cell's configuration
 READER = {"sim": "cell-sim", "sensor": "cell-sensor", "robot": "cell-motion", "motion": "cell-motion",

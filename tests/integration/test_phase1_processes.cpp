@@ -130,7 +130,7 @@ TEST_F(Phase1Processes, KillingCellForceMidTaskStopsTheRobotWithinTheCommandTime
   EXPECT_EQ(after.back().mode(), msg::MODE_STOPPED);
   EXPECT_LT(std::abs(after.back().twist()[2]), 1e-3);
   (void)id;
-  // Let the killed participant's lease (3 s, deploy/dds/profiles.xml) run out before the
+  // Let the killed participant's lease (3 s, deploy/dds/participants/profiles.xml) run out before the
   // others are stopped: Debian's Fast DDS 2.9.1 can fail an assertion in
   // PDP::check_remote_participant_liveliness when a participant is deleted while a dead
   // peer's lease is pending.

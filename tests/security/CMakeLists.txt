@@ -11,8 +11,8 @@ cell_integration_test(integration_secure_cell SOURCES test_secure_cell.cpp
 target_compile_definitions(integration_secure_cell PRIVATE
   CELL_PKI_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/cell-pki"
   CELL_INTRUDER="$<TARGET_FILE:cell-intruder>"
-  CELL_SECURE_PROFILES="${CELL_SECURE_PROFILES_DIR}/profiles-secure.xml"
-  CELL_PLAIN_PROFILES="${PROJECT_SOURCE_DIR}/deploy/dds/profiles.xml")
+  CELL_SECURE_PROFILES="${CELL_BUILD_PROFILES_DIR}/profiles-secure.xml"
+  CELL_PLAIN_PROFILES="${CELL_BUILD_PROFILES_DIR}/profiles.xml")
 
 # scripts/cell-pki on its own: separate CAs, one CA for both refused, a re-issue that
 # touches one identity only, revocation, grants as narrow as the data flow

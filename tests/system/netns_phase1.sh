@@ -4,9 +4,9 @@
 # addresses exist only inside the namespaces); each side also has its own /dev/shm (a private
 # directory bound over it), so the two sides cannot share memory. cell-sim, cell-sensor and
 # cell-motion run in A, cell-force and cellctl in B, every process with the UDP-only profile
-# generated for its side from deploy/dds/profiles-udp.xml, then from
-# deploy/dds/profiles-discovery-server.xml (the server inside cell-motion, in A, from
-# deploy/dds/profiles-discovery-server-host.xml), then secure: DDS-Security with a cell PKI made
+# generated for its side from BUILD_DIR/deploy/dds/profiles-udp.xml, then from
+# BUILD_DIR/deploy/dds/profiles-discovery-server.xml (the server inside cell-motion, in A, from
+# BUILD_DIR/deploy/dds/profiles-discovery-server-host.xml), then secure: DDS-Security with a cell PKI made
 # by scripts/cell-pki, each side holding only its own identities (A: cell-sim, cell-sensor,
 # cell-motion; B: cell-force, operator), with profiles-udp-secure.xml (multicast discovery)
 # and profiles-unicast-secure.xml (unicast initial peers, no multicast), both generated into
@@ -113,14 +113,14 @@ mkdir -p "$work/shm-a" "$work/shm-b"
 note "namespaces $nsA ($addrA) and $nsB ($addrB) joined by vethA-vethB; domain $domain"
 
 # --- the profiles of each host, from the templates (Fast DDS 2.9 expands no variables) ---
-sed "s/CELL_HOST_ADDRESS/$addrA/" "$src/deploy/dds/profiles-udp.xml" >"$work/udp-a.xml"
-sed "s/CELL_HOST_ADDRESS/$addrB/" "$src/deploy/dds/profiles-udp.xml" >"$work/udp-b.xml"
+sed "s/CELL_HOST_ADDRESS/$addrA/" "$build/deploy/dds/profiles-udp.xml" >"$work/udp-a.xml"
+sed "s/CELL_HOST_ADDRESS/$addrB/" "$build/deploy/dds/profiles-udp.xml" >"$work/udp-b.xml"
 for side in a b; do
   [[ $side == a ]] && addr=$addrA || addr=$addrB
   sed -e "s/CELL_HOST_ADDRESS/$addr/" -e "s/CELL_DISCOVERY_SERVER_ADDRESS/$addrA/" \
-    "$src/deploy/dds/profiles-discovery-server.xml" >"$work/ds-$side.xml"
+    "$build/deploy/dds/profiles-discovery-server.xml" >"$work/ds-$side.xml"
 done
-sed "s/CELL_HOST_ADDRESS/$addrA/" "$src/deploy/dds/profiles-discovery-server-host.xml" >"$work/ds-server-a.xml"
+sed "s/CELL_HOST_ADDRESS/$addrA/" "$build/deploy/dds/profiles-discovery-server-host.xml" >"$work/ds-server-a.xml"
 # secure: the cell's PKI, each host with its own identities only
 "$src/scripts/cell-pki" init "$work/pki" --cell netns >"$work/pki.log" 2>&1 || fail "cell-pki init: $(cat "$work/pki.log")"
 "$src/scripts/cell-pki" deploy "$work/pki" "$work/pki-a" cell-sim cell-sensor cell-motion >>"$work/pki.log" 2>&1 || fail "cell-pki deploy A"

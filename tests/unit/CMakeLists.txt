@@ -33,6 +33,13 @@ cell_unit_test(unit_netft          drivers/test_netft.cpp              cell::dri
 target_compile_definitions(unit_netft PRIVATE CELL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config")
 cell_unit_test(unit_bcap_codec     drivers/test_bcap_codec.cpp         cell::device_protocols)
 cell_unit_test(unit_dds_convert     dds/test_convert.cpp                cell::dds_convert cell::dds)
+# the generated DDS profiles (deploy/dds/CMakeLists.txt) against deploy/dds/endpoints.xml
+find_package(tinyxml2 CONFIG REQUIRED)
+cell_unit_test(unit_dds_profiles    dds/test_profiles.cpp               cell::dds tinyxml2::tinyxml2)
+target_compile_definitions(unit_dds_profiles PRIVATE
+  CELL_BUILD_PROFILES_DIR="${CELL_BUILD_PROFILES_DIR}"
+  CELL_INSTALLED_PROFILES_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cell/dds"
+  CELL_ENDPOINTS_XML="${PROJECT_SOURCE_DIR}/deploy/dds/endpoints.xml")
 
 # MCAP (common/mcap): the writer and reader, and their files judged by the reference MCAP
 # reader from npm (tests/node, installed by scripts/setup)

@@ -17,7 +17,7 @@ bool readable(const std::string& p) { return !p.empty() && access(p.c_str(), R_O
 std::string default_profiles_path() {
   if (const char* env = std::getenv("FASTDDS_DEFAULT_PROFILES_FILE"); env && readable(env)) return env;
   if (readable(CELL_INSTALLED_PROFILES)) return CELL_INSTALLED_PROFILES;
-  return CELL_SOURCE_PROFILES;
+  return CELL_BUILD_PROFILES;
 }
 
 Participant::Participant(int domain, const std::string& name, const std::string& profiles_path,

@@ -1,6 +1,6 @@
 #pragma once
 // Thin RAII helpers over Fast DDS 2.9 for the services: one participant per process,
-// typed writers and readers created from the XML QoS profiles in deploy/dds/profiles.xml
+// typed writers and readers created from the XML QoS profiles of deploy/dds/endpoints.xml (joined into BUILD/deploy/dds/profiles*.xml)
 // (QoS is configuration, not code). Every return code is checked; set-up failures throw
 // DdsError naming the entity, loop-time operations return bool.
 //

@@ -1,6 +1,6 @@
 #pragma once
 // The cell's topic names and the QoS profile each is written and read with.
-// Profiles are defined in deploy/dds/profiles.xml:
+// Profiles are defined in deploy/dds/endpoints.xml:
 //   stream_writer/stream_reader: best effort, keep last, for 1 kHz data (a lost sample is
 //                                superseded 1 ms later; staleness is checked by the stamps)
 //   command_writer/command_reader: same, for motion commands

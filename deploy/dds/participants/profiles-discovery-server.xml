@@ -30,6 +30,10 @@
 
     sed -e 's/CELL_HOST_ADDRESS/192.168.10.21/' -e 's/CELL_DISCOVERY_SERVER_ADDRESS/192.168.10.20/' \
         profiles-discovery-server.xml > /etc/cell/profiles.xml
+
+  This file holds the participant (transport, discovery); the endpoint QoS of every topic is
+  deploy/dds/endpoints.xml. The build joins them into BUILD/deploy/dds/profiles-discovery-server.xml, installed as
+  share/cell/dds/profiles-discovery-server.xml: that is the file to give the services.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -98,79 +102,5 @@
         </builtin>
       </rtps>
     </participant>
-
-    <!-- 1 kHz data: best effort, newest wins; consumers check freshness by the stamps -->
-    <data_writer profile_name="stream_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
-      <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-    </data_writer>
-    <data_reader profile_name="stream_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
-      <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-    </data_reader>
-
-    <data_writer profile_name="command_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
-      <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-    </data_writer>
-    <data_reader profile_name="command_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos></topic>
-      <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-    </data_reader>
-
-    <!-- task requests: reliable but volatile, so that a restarted controller never
-         replays an old request -->
-    <data_writer profile_name="request_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-    </data_writer>
-    <data_reader profile_name="request_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-    </data_reader>
-
-    <!-- task status: late joiners receive the latest one -->
-    <data_writer profile_name="status_writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>TRANSIENT_LOCAL</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-    </data_writer>
-    <data_reader profile_name="status_reader">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>TRANSIENT_LOCAL</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-    </data_reader>
   </profiles>
 </dds>
