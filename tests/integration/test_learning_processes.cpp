@@ -80,7 +80,7 @@ TEST_F(LearningProcesses, LearnsFromARecordedRunAndALateJoinerReceivesTheTraject
   ASSERT_EQ(client_->wait_task(task, 60s).state(), msg::TASK_SUCCEEDED);
   const std::string recording = state_dir_ + "/runs/task-" + std::to_string(task) + ".csv";
   // the status of the end reaches cell-learn at about the same time as us
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(test::wait_recording_closed(recording, 10s)) << recording << " was not closed";
   const auto run = learning::load_run(recording);
   EXPECT_GT(run.size(), 2000u) << "about 1 kHz over a run of several seconds";
 
@@ -138,7 +138,8 @@ TEST(LearningRecorder, RecordsOnlyMeasurementsNotStaleOrUntaredSamples) {
   ts.strategy("test");
   ts.state(msg::TASK_RUNNING);
   status.write(ts);
-  std::this_thread::sleep_for(200ms);
+  const std::string recording = state_dir + "/runs/task-7.csv";
+  ASSERT_TRUE(test::wait_until([&] { return fs::exists(recording); }, 10s)) << "cell-learn did not start " << recording;
   const int64_t t0 = realtime_ns();
   msg::Wrench w;
   for (int k = 0; k < 100; ++k) {
@@ -162,8 +163,8 @@ TEST(LearningRecorder, RecordsOnlyMeasurementsNotStaleOrUntaredSamples) {
   }
   ts.state(msg::TASK_SUCCEEDED);
   status.write(ts);
-  std::this_thread::sleep_for(500ms);
-  const auto run = learning::load_run(state_dir + "/runs/task-7.csv");
+  ASSERT_TRUE(test::wait_recording_closed(recording, 10s)) << recording << " was not closed";
+  const auto run = learning::load_run(recording);
   EXPECT_GE(run.size(), 90u) << "the measurements are recorded (best effort: a few may drop)";
   for (std::size_t i = 0; i < run.size(); ++i) {
     EXPECT_EQ(run[i].force(0), 1.0) << "row " << i << " is a flagged sample";
@@ -178,7 +179,8 @@ TEST_F(LearningProcesses, RefusesToLearnFromAFailedRun) {
   ASSERT_EQ(client_->wait_task(move, 30s).state(), msg::TASK_SUCCEEDED);
   const uint32_t task = client_->start_task("guarded", {{"seat_z", kSeatZ}});
   ASSERT_EQ(client_->wait_task(task, 60s).state(), msg::TASK_FAILED);
-  std::this_thread::sleep_for(300ms);
+  const std::string recording = state_dir_ + "/runs/task-" + std::to_string(task) + ".csv";
+  ASSERT_TRUE(test::wait_recording_closed(recording, 10s)) << recording << " was not closed";
   msg::LearnRequest request;
   request.request_id(7);
   request.task_id(task);

@@ -189,19 +189,35 @@ TEST_F(RealCellForce, AnswersARepeatedStartWithoutRunningTheTaskTwice) {
   test::CellProcesses& procs = *procs_;
   test::CellClient& client = *client_;
   cell::dds::Writer<msg::TaskRequestPubSubType>& raw = *raw_;
+  cell::dds::Reader<msg::TaskStatusPubSubType> statuses(client.participant(), topics::kTaskStatus, qos::kStatusReader);
   ASSERT_TRUE(wait_matched(raw, 10s));
+  // the next status of task 4242 in `wanted` states, within 10 s
+  const auto status_of_4242 = [&](auto wanted) {
+    msg::TaskStatus s;
+    return test::wait_until(
+        [&] {
+          statuses.wait(std::chrono::milliseconds(5));
+          while (statuses.take(s))
+            if (s.task_id() == 4242 && wanted(s.state())) return true;
+          return false;
+        },
+        10s);
+  };
 
   msg::TaskRequest r = cell::dds::task_request(
       4242, "move", {{"x", 0.55}, {"y", 0.0}, {"z", 0.068}, {"theta", 0.0}, {"speed", 0.02}});
   ASSERT_TRUE(raw.write(r));
-  std::this_thread::sleep_for(300ms);  // the task is running
+  ASSERT_TRUE(status_of_4242([](msg::TaskState st) { return st == msg::TASK_RUNNING; })) << "task 4242 never ran";
   ASSERT_TRUE(raw.write(r));
   // how the move ends is not the point (a loaded machine may trip a deadline): that it ran once
   const msg::TaskStatus end = client.wait_task(4242, 60s);
   EXPECT_TRUE(cell::dds::is_final(end.state())) << end.reason();
   EXPECT_NE(end.state(), msg::TASK_REJECTED) << end.reason();
-  ASSERT_TRUE(raw.write(r));  // and once it has ended
-  std::this_thread::sleep_for(300ms);
+  for (msg::TaskStatus old; statuses.take(old);) {
+  }
+  ASSERT_TRUE(raw.write(r));  // and once it has ended: answered with its end
+  EXPECT_TRUE(status_of_4242([](msg::TaskState st) { return cell::dds::is_final(st); }))
+      << "the start of an ended task was not answered";
   procs.stop_all();
   const std::string log = procs.log_of("cell-force");
   EXPECT_EQ(count_lines(log, std::regex("task 4242 started")), 1) << "see " << log;
@@ -252,8 +268,7 @@ TEST_F(RealCellForce, AnswersAQueryForAnEndedOrUnknownTaskAndNeverRunsAnOldStart
   const msg::TaskStatus unknown = answer_for(777777);
   EXPECT_EQ(unknown.state(), msg::TASK_FAILED);
   EXPECT_NE(unknown.reason().to_string().find("unknown task"), std::string::npos) << unknown.reason();
-  std::this_thread::sleep_for(300ms);
-  procs.stop_all();
+  procs.stop_all();  // every request above was answered, so handled and logged
   const std::string log = procs.log_of("cell-force");
   EXPECT_EQ(count_lines(log, std::regex("task 5001 started")), 1) << "see " << log;
   EXPECT_EQ(count_lines(log, std::regex("task 777777 started")), 0) << "see " << log;

@@ -69,7 +69,6 @@ inline const bool kPrintServiceLogsOnFailure = [] {
 }();
 #endif
 
-/// A private domain: distinct per test process and per call within it.
 /// The whole text of a file ("" if it cannot be read).
 inline std::string read_file(const std::string& path) {
   std::ifstream in(path);
@@ -90,6 +89,30 @@ inline int wait_exit(cell::ChildProcess& child, std::chrono::milliseconds timeou
   return WIFEXITED(child.status()) ? WEXITSTATUS(child.status()) : -1;
 }
 
+/// Polls `condition` every 10 ms until it holds (true) or `timeout` has passed (false).
+template <class Condition>
+bool wait_until(Condition&& condition, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (!condition()) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+/// Waits until cell-learn has closed the run recording `path`: its last line is the "# end"
+/// line the recorder writes when the task's end reaches it.
+inline bool wait_recording_closed(const std::string& path, std::chrono::milliseconds timeout) {
+  return wait_until(
+      [&] {
+        const std::string text = read_file(path);
+        const auto at = text.rfind("\n# end ");
+        return at != std::string::npos && text.find('\n', at + 1) == text.size() - 1;
+      },
+      timeout);
+}
+
+/// A private domain: distinct per test process and per call within it.
 inline int private_domain() {
   static int counter = 0;
   return 1 + (static_cast<int>(getpid()) * 7 + counter++) % 200;
