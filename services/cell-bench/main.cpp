@@ -153,7 +153,7 @@ Stats stats_of(std::vector<double> v) {
   if (v.empty()) return s;
   std::sort(v.begin(), v.end());
   auto at = [&](double q) {
-    size_t i = static_cast<size_t>(std::ceil(q * double(v.size()))) ;
+    size_t i = static_cast<size_t>(std::ceil(q * double(v.size())));
     return v[std::min(v.size() - 1, i == 0 ? 0 : i - 1)];
   };
   s.p50 = at(0.5);
@@ -290,8 +290,7 @@ Cyclictest parse_cyclictest(const std::string& path) {
   double max_reported = NAN;
   while (std::getline(in, line)) {
     if (line.rfind("# Max Latencies:", 0) == 0) max_reported = std::strtod(line.c_str() + 16, nullptr);
-    if (line.rfind("# Histogram Overflows:", 0) == 0)
-      c.overflows = std::strtoull(line.c_str() + 22, nullptr, 10);
+    if (line.rfind("# Histogram Overflows:", 0) == 0) c.overflows = std::strtoull(line.c_str() + 22, nullptr, 10);
     if (line.empty() || line[0] == '#') continue;
     unsigned long us = 0, count = 0;
     if (std::sscanf(line.c_str(), "%lu %lu", &us, &count) != 2) continue;
@@ -427,7 +426,8 @@ PingPong ping_pong(cell::dds::Participant& p, const std::string& exe, const std:
   cell::dds::Writer<msg::WrenchPubSubType> pings(p, kPingTopic, qos::kStreamWriter);
   cell::dds::Reader<msg::MotionCommandPubSubType> pongs(p, kPongTopic, qos::kCommandReader);
   cell::ChildProcess peer("pingpong-peer",
-             {exe, "--pingpong-peer", "--domain", std::to_string(p.domain()), "--profiles", profiles}, {}, log);
+                          {exe, "--pingpong-peer", "--domain", std::to_string(p.domain()), "--profiles", profiles}, {},
+                          log);
   msg::Wrench ping;
   msg::MotionCommand pong;
   uint64_t seq = 0;
@@ -483,10 +483,26 @@ PingPong ping_pong(cell::dds::Participant& p, const std::string& exe, const std:
 // =======================================================================================
 // recording the cell from the wire
 
-struct WrenchRec { uint64_t seq; int64_t stamp, published, rx_mono; };
-struct StateRec { uint64_t seq; int64_t stamp; uint64_t command_seq, answered; int64_t applied; };
-struct ControlRec { uint64_t seq; int64_t stamp; uint64_t wrench_seq; int64_t wrench_stamp, wrench_rx, compute; };
-struct JointRec { uint64_t seq; int64_t stamp; };
+struct WrenchRec {
+  uint64_t seq;
+  int64_t stamp, published, rx_mono;
+};
+struct StateRec {
+  uint64_t seq;
+  int64_t stamp;
+  uint64_t command_seq, answered;
+  int64_t applied;
+};
+struct ControlRec {
+  uint64_t seq;
+  int64_t stamp;
+  uint64_t wrench_seq;
+  int64_t wrench_stamp, wrench_rx, compute;
+};
+struct JointRec {
+  uint64_t seq;
+  int64_t stamp;
+};
 
 /// Takes every sample in the DDS listener thread and hands it to `on_sample`.
 template <class PST>
@@ -522,8 +538,7 @@ struct Recording {
 /// Stats of |period - nominal| [us] over consecutive samples (a gap in seq, a sample this
 /// recorder missed, is skipped), and the count of periods more than 1 ms late.
 template <class Rec, class T>
-void add_loop(Figures& f, const std::string& key, const std::vector<Rec>& recs, T Rec::*time,
-              double floor_p99_us) {
+void add_loop(Figures& f, const std::string& key, const std::vector<Rec>& recs, T Rec::*time, double floor_p99_us) {
   std::vector<double> dev;
   uint64_t late = 0, gaps = 0;
   std::vector<double> on_time;
@@ -535,8 +550,10 @@ void add_loop(Figures& f, const std::string& key, const std::vector<Rec>& recs, 
     const int64_t period = recs[i].*time - recs[i - 1].*time;
     const double d = std::abs(double(period - kPeriodNs)) * 1e-3;
     dev.push_back(d);
-    if (period - kPeriodNs > kLateNs) ++late;
-    else on_time.push_back(d);
+    if (period - kPeriodNs > kLateNs)
+      ++late;
+    else
+      on_time.push_back(d);
   }
   const Stats s = stats_of(dev), ok = stats_of(on_time);
   f.emplace_back(key + ".cycles", double(s.n));
@@ -615,8 +632,8 @@ int run_transport(const TransportOptions& o) {
   Recorder<msg::RobotStatePubSubType> state_rec([&rec](const msg::RobotState& s) {
     if (s.mode() != msg::MODE_FAULT) rec.robot_ok = true;
     if (!rec.on) return;
-    rec.states.push_back(
-        {s.header().seq(), s.header().stamp_ns(), s.last_command_seq(), s.answered_wrench_seq(), s.command_applied_ns()});
+    rec.states.push_back({s.header().seq(), s.header().stamp_ns(), s.last_command_seq(), s.answered_wrench_seq(),
+                          s.command_applied_ns()});
     if (s.last_command_seq() != rec.last_command_seq && s.answered_wrench_seq() != 0) ++rec.applied;
     rec.last_command_seq = s.last_command_seq();
   });
@@ -683,8 +700,8 @@ int run_transport(const TransportOptions& o) {
     const std::string log = dir + "/cellctl-bridge.log";
     bridge = std::make_unique<cell::ChildProcess>(
         "cellctl-bridge",
-        std::vector<std::string>{o.services_dir + "/cellctl", "--domain", std::to_string(domain), "--profiles", o.profiles,
-                                 "bridge", "--port", "0", "--wait", "0"},
+        std::vector<std::string>{o.services_dir + "/cellctl", "--domain", std::to_string(domain), "--profiles",
+                                 o.profiles, "bridge", "--port", "0", "--wait", "0"},
         std::vector<std::string>{"FASTDDS_DEFAULT_PROFILES_FILE=" + o.profiles}, log);
     int port = 0;
     const int64_t until = monotonic_ns() + 10000 * kPeriodNs;
@@ -702,7 +719,8 @@ int run_transport(const TransportOptions& o) {
     viewer = std::make_unique<cell::foxglove::SubscribeAllClient>("ws://127.0.0.1:" + std::to_string(port));
     // every channel of the running cell advertised and subscribed (the bridge looks every 0.5 s)
     const int64_t subscribed_by = monotonic_ns() + 5000 * kPeriodNs;
-    while (monotonic_ns() < subscribed_by && viewer->channels() < 8) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    while (monotonic_ns() < subscribed_by && viewer->channels() < 8)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     std::cerr << "cell-bench [" << o.name << "] a Foxglove client on cellctl bridge (port " << port << "), "
               << viewer->channels() << " channels subscribed" << std::endl;
   }
@@ -711,7 +729,7 @@ int run_transport(const TransportOptions& o) {
   std::unique_ptr<cell::ChildProcess> loaded;
   if (o.loaded_cyclictest && !o.cyclictest.empty())
     loaded = std::make_unique<cell::ChildProcess>("cyclictest", cyclictest_args(o.cyclictest, 100000000),
-                                     std::vector<std::string>{}, dir + "/cyclictest-loaded.log");
+                                                  std::vector<std::string>{}, dir + "/cyclictest-loaded.log");
   std::map<std::string, double> cpu0;
   for (auto& s : services) cpu0[s->name()] = cpu_seconds(s->pid());
   const double self0 = cpu_seconds(getpid());
@@ -745,8 +763,8 @@ int run_transport(const TransportOptions& o) {
       std::string reason;
       const msg::TaskState end = run_task(task_client, ++task_id, s.strategy, s.params, reason);
       ++tasks;
-      std::cerr << "cell-bench [" << o.name << "] task " << s.strategy << " " << cell::dds::to_string(end) << ": " << reason
-                << " (" << rec.applied.load() << " answered samples so far)" << std::endl;
+      std::cerr << "cell-bench [" << o.name << "] task " << s.strategy << " " << cell::dds::to_string(end) << ": "
+                << reason << " (" << rec.applied.load() << " answered samples so far)" << std::endl;
       if (end != msg::TASK_SUCCEEDED) ++failed_tasks;
       if (end == msg::TASK_REJECTED || end == msg::TASK_IDLE) std::this_thread::sleep_for(std::chrono::seconds(1));
     }
@@ -877,8 +895,8 @@ void print_table(std::ostream& out, const std::map<std::string, Figures>& runs, 
                  const Cyclictest& idle, const std::string& machine) {
   out << "\ncell-bench on " << machine << "\n";
   out << "cyclictest (1 kHz, SCHED_OTHER, idle): p50 " << fmt(idle.lateness.p50, 0) << " us, p99 "
-      << fmt(idle.lateness.p99, 0) << " us, max " << fmt(idle.lateness.max, 0) << " us, " << idle.late_1ms
-      << " of " << idle.lateness.n << " wake-ups > 1 ms late\n\n";
+      << fmt(idle.lateness.p99, 0) << " us, max " << fmt(idle.lateness.max, 0) << " us, " << idle.late_1ms << " of "
+      << idle.lateness.n << " wake-ups > 1 ms late\n\n";
   char line[512];
   std::snprintf(line, sizeof line, "%-50s", "figure [us]");
   out << line;
@@ -932,7 +950,8 @@ void print_table(std::ostream& out, const std::map<std::string, Figures>& runs, 
     print_row(std::string("loop ") + l + " periods > 1 ms late (count)", k + ".late_1ms", "", 0);
     print_row(std::string("loop ") + l + " p99 without those", k + ".p99_without_late_us", "", 1);
   }
-  print_row("sensor's wrench |period-1ms| p99 where it arrives", "arrival.sensor.p99_us", "arrival.sensor.ratio_p99", 1);
+  print_row("sensor's wrench |period-1ms| p99 where it arrives", "arrival.sensor.p99_us", "arrival.sensor.ratio_p99",
+            1);
   print_row("load average (1 min) at the window's start", "machine.loadavg_1min_at_start", "", 2);
   print_row("load average (1 min) at the window's end", "machine.loadavg_1min_at_end", "", 2);
   print_row("cyclictest under the cell's load p99", "cyclictest_under_load.p99_us", "", 0);
@@ -968,9 +987,12 @@ void print_table(std::ostream& out, const std::map<std::string, Figures>& runs, 
 void json_string(std::ostream& out, const std::string& s) {
   out << '"';
   for (char c : s) {
-    if (c == '"' || c == '\\') out << '\\' << c;
-    else if (static_cast<unsigned char>(c) < 0x20) out << ' ';
-    else out << c;
+    if (c == '"' || c == '\\')
+      out << '\\' << c;
+    else if (static_cast<unsigned char>(c) < 0x20)
+      out << ' ';
+    else
+      out << c;
   }
   out << '"';
 }
@@ -1182,7 +1204,8 @@ int main(int argc, char** argv) {
   // Each round: the jitter floor (cyclictest at 1 kHz on the idle machine), then each
   // transport in a forked child (no DDS in this process, so fork is safe).
   base.cyclictest = find_in_path("cyclictest");
-  const std::string no_cyclictest = "cyclictest not installed (Debian package rt-tests): jitter floor and its ratios skipped";
+  const std::string no_cyclictest =
+      "cyclictest not installed (Debian package rt-tests): jitter floor and its ratios skipped";
   if (base.cyclictest.empty()) std::cerr << "cell-bench: " << no_cyclictest << std::endl;
   // the shared-memory run's profiles, derived once (a bad profiles file fails here, before any round)
   std::string shm_profiles_xml;
@@ -1207,8 +1230,10 @@ int main(int argc, char** argv) {
     fs::remove_all(security_dir, ec);
     const std::string to_log = " >'" + log + "' 2>&1";
     if (std::system((pki + " init '" + security_dir + "' --cell bench" + to_log).c_str()) != 0 ||
-        std::system((pki + " issue '" + security_dir + "' cell-bench --role bench >>'" + log + "' 2>&1").c_str()) != 0 ||
-        std::system((pki + " issue '" + security_dir + "' cell-bench-peer --role bench >>'" + log + "' 2>&1").c_str()) != 0) {
+        std::system((pki + " issue '" + security_dir + "' cell-bench --role bench >>'" + log + "' 2>&1").c_str()) !=
+            0 ||
+        std::system(
+            (pki + " issue '" + security_dir + "' cell-bench-peer --role bench >>'" + log + "' 2>&1").c_str()) != 0) {
       std::cerr << "cell-bench: cell-pki failed, see " << log << std::endl;
       return 1;
     }
@@ -1269,8 +1294,10 @@ int main(int argc, char** argv) {
         prctl(PR_SET_PDEATHSIG, SIGTERM);
         if (getppid() != parent) _exit(1);
         // the services and this child's participants take their identities from here
-        if (is_secure(t)) setenv("CELL_SECURITY_DIR", security_dir.c_str(), 1);
-        else unsetenv("CELL_SECURITY_DIR");
+        if (is_secure(t))
+          setenv("CELL_SECURITY_DIR", security_dir.c_str(), 1);
+        else
+          unsetenv("CELL_SECURITY_DIR");
         unsetenv("CELL_IDENTITY");
         int code = 1;
         try {
@@ -1328,8 +1355,10 @@ int main(int argc, char** argv) {
     if (idle.ok) add_cyclictest(c, "x", idle);
     Figures cc;
     for (auto& [k, v] : c) cc.emplace_back(k.substr(2), v);
-    if (idle.ok) json_figures(std::cout, cc, 2);
-    else json_string(std::cout, idle.error);
+    if (idle.ok)
+      json_figures(std::cout, cc, 2);
+    else
+      json_string(std::cout, idle.error);
     for (const auto& t : done) {
       std::cout << ",\n  ";
       json_string(std::cout, t);

@@ -95,7 +95,7 @@ bool parse_integer(const std::string& text, long long lo, long long hi, long lon
 struct Options {
   std::string contacts;
   std::string simulate;
-  std::string cell;      // --cell CONFIG.yaml: over DDS
+  std::string cell;  // --cell CONFIG.yaml: over DDS
   int domain = -1;
   std::string profiles;
   std::string contacts_out;
@@ -103,7 +103,7 @@ struct Options {
   bool json = false;
   bool quiet = false;  // no progress on stderr
   bool tool_side_given = false;
-  int points = 0;       // 0: the configuration's
+  int points = 0;  // 0: the configuration's
   bool seed_given = false;
   uint64_t seed = 0;
   FitOptions fit;
@@ -160,8 +160,7 @@ Options parse(int argc, char** argv) {
     usage_error("--points, --seed and --contacts-out go with --simulate or --cell");
   if (o.contacts.empty() && o.tool_side_given)
     usage_error("--tool-side goes with --contacts (with --simulate or --cell: calibration.tool_side)");
-  if (o.cell.empty() && (o.domain >= 0 || !o.profiles.empty()))
-    usage_error("--domain and --profiles go with --cell");
+  if (o.cell.empty() && (o.domain >= 0 || !o.profiles.empty())) usage_error("--domain and --profiles go with --cell");
   if (!o.cell.empty() && o.seed_given) usage_error("--seed goes with --simulate");
   if (!o.cell.empty() && o.domain < 0) {
     const char* env = std::getenv("CELL_DOMAIN");
@@ -207,7 +206,7 @@ class DdsProbingCell : public ProbingCell {
     }
     const int64_t now = monotonic_ns();
     missing = tasks_.requests().matched() == 0 ? "cell-force (nothing reads " + std::string(topics::kTaskRequest) + ")"
-              : !(last_state && now - last_state < gap_ns) ? "steady robot state out of fault (cell-motion)"
+              : !(last_state && now - last_state < gap_ns)   ? "steady robot state out of fault (cell-motion)"
               : !(last_wrench && now - last_wrench < gap_ns) ? "steady unflagged wrench (cell-sensor)"
                                                              : "steady cell";
     return false;
@@ -220,7 +219,11 @@ class DdsProbingCell : public ProbingCell {
   }
   Outcome guarded(const Eigen::Vector2d& axis, double speed, double force, double max_travel) override {
     return run("guarded",
-               {{"axis_x", axis.x()}, {"axis_y", axis.y()}, {"axis_z", 0.0}, {"speed", speed}, {"force", force},
+               {{"axis_x", axis.x()},
+                {"axis_y", axis.y()},
+                {"axis_z", 0.0},
+                {"speed", speed},
+                {"force", force},
                 {"max_travel", max_travel}},
                5.0 + 2.0 * max_travel / speed);
   }
@@ -255,7 +258,8 @@ class DdsProbingCell : public ProbingCell {
  private:
   Eigen::Vector4d pose_now() {
     msg::RobotState st;
-    if (states_.take_latest(st) > 0) last_pose_ = Eigen::Vector4d(st.pose()[0], st.pose()[1], st.pose()[2], st.pose()[3]);
+    if (states_.take_latest(st) > 0)
+      last_pose_ = Eigen::Vector4d(st.pose()[0], st.pose()[1], st.pose()[2], st.pose()[3]);
     return last_pose_;
   }
 
@@ -405,8 +409,7 @@ int main(int argc, char** argv) {
       std::cerr << "cell-calibrate: " << e.what() << std::endl;
       return 1;
     }
-    std::cerr << "cell-calibrate: " << o.config << ": sensor.sensor_yaw_deg set to "
-              << report.alpha_deg << std::endl;
+    std::cerr << "cell-calibrate: " << o.config << ": sensor.sensor_yaw_deg set to " << report.alpha_deg << std::endl;
   }
   return 0;
 }

@@ -82,7 +82,8 @@ std::vector<double> parse_spec(const std::string& spec, const std::string& what)
     std::stringstream ss(spec);
     for (std::string p; std::getline(ss, p, ':');) parts.push_back(p);
     if (parts.size() != 3) throw UsageError(what + ": expected A:B:STEP, got '" + spec + "'");
-    const double a = parse_number(parts[0], what), b = parse_number(parts[1], what), step = parse_number(parts[2], what);
+    const double a = parse_number(parts[0], what), b = parse_number(parts[1], what),
+                 step = parse_number(parts[2], what);
     if (step <= 0 || b < a) throw UsageError(what + ": expected A <= B and STEP > 0 in '" + spec + "'");
     const int n = static_cast<int>(std::floor((b - a) / step + 1e-9)) + 1;
     if (n > 1000) throw UsageError(what + ": more than 1000 values in '" + spec + "'");
@@ -125,8 +126,7 @@ struct Outcome {
 /// One trial's record as CSV (DIR/case-C-trial-T[SUFFIX].csv), the columns of evaluation::TraceRow.
 void write_trace(const std::string& dir, size_t c, size_t t, const std::string& suffix,
                  const evaluation::Trace& trace) {
-  const std::string path =
-      dir + "/case-" + std::to_string(c) + "-trial-" + std::to_string(t) + suffix + ".csv";
+  const std::string path = dir + "/case-" + std::to_string(c) + "-trial-" + std::to_string(t) + suffix + ".csv";
   std::ofstream out(path);
   out << "t,x,y,z,theta,fx,fy,fz,mx,my,mz,vx,vy,vz,wz\n";
   char line[512];
@@ -207,8 +207,10 @@ int main(int argc, char** argv) {
         const std::string v = cl.value();
         const auto eq = v.find('=');
         if (eq == std::string::npos || eq == 0) cl.fail("expected NAME=VALUE, got '" + v + "'");
-        if (a == "--param") fixed.emplace_back(v.substr(0, eq), parse_number(v.substr(eq + 1), a));
-        else sweeps.emplace_back(v.substr(0, eq), parse_spec(v.substr(eq + 1), a));
+        if (a == "--param")
+          fixed.emplace_back(v.substr(0, eq), parse_number(v.substr(eq + 1), a));
+        else
+          sweeps.emplace_back(v.substr(0, eq), parse_spec(v.substr(eq + 1), a));
       } else if (cl.is("--csv")) {
         csv_path = cl.value();
       } else if (cl.is("--follow-learnt")) {

@@ -80,7 +80,7 @@ class ForceService : public eprosima::fastdds::dds::DataReaderListener, control:
 
  private:
   static constexpr int64_t kLoopPeriod = 2000000;  // [ns] the service's own loop
-  static constexpr int kRequestsPerLoop = 8;        // 4000 requests a second at most
+  static constexpr int kRequestsPerLoop = 8;       // 4000 requests a second at most
 
   void take_state(int64_t now) {
     if (states_.take_latest(state_msg_) == 0) return;
@@ -92,9 +92,9 @@ class ForceService : public eprosima::fastdds::dds::DataReaderListener, control:
   void on_trajectory() {
     try {
       control::StrategyInputs inputs;
-      inputs.reference = std::make_shared<const learning::ReferenceTrajectory>(
-          learning::ReferenceTrajectory::from_control_points(cell::dds::control_points(trajectory_msg_),
-                                                             trajectory_msg_.degree()));
+      inputs.reference =
+          std::make_shared<const learning::ReferenceTrajectory>(learning::ReferenceTrajectory::from_control_points(
+              cell::dds::control_points(trajectory_msg_), trajectory_msg_.degree()));
       runner_.set_inputs(inputs);
       log_info("reference trajectory " + std::to_string(trajectory_msg_.trajectory_id()) + " received (" +
                std::to_string(trajectory_msg_.points().size()) + " control points, from task " +
@@ -128,8 +128,10 @@ class ForceService : public eprosima::fastdds::dds::DataReaderListener, control:
   void event(Event e, const std::string& text) override {
     // each requester gets its answer on the status topic; the log, at most one rejection a
     // second (a flood of requests must not flood the journal)
-    if (e != Event::rejected) log_info(text);
-    else if (reject_log_.allow()) log_warn(text + reject_log_.note());
+    if (e != Event::rejected)
+      log_info(text);
+    else if (reject_log_.allow())
+      log_warn(text + reject_log_.note());
   }
 
   std::mutex mutex_;

@@ -116,8 +116,8 @@ class LearnService {
       }
       try {
         recorder_ = std::make_unique<learning::RunRecorder>(
-            recording_path(id).string(), "cell run recording, task " + std::to_string(id) + ", strategy " +
-                                             task_.strategy().to_string(),
+            recording_path(id).string(),
+            "cell run recording, task " + std::to_string(id) + ", strategy " + task_.strategy().to_string(),
             config_.sync_period);
         recording_task_ = id;
         write_failed_ = false;
@@ -131,16 +131,17 @@ class LearnService {
       publish_status();
       return;
     }
-    const bool ended = task_.state() == msg::TASK_SUCCEEDED || task_.state() == msg::TASK_FAILED ||
-                       task_.state() == msg::TASK_ABORTED;
+    const bool ended =
+        task_.state() == msg::TASK_SUCCEEDED || task_.state() == msg::TASK_FAILED || task_.state() == msg::TASK_ABORTED;
     if (ended && recorder_ && recording_task_ == id) {
       const bool closed =
           recorder_->close(std::string(cell::dds::to_string(task_.state())) + " " + task_.reason().to_string(), now);
       if (closed && !write_failed_)
         log_info("task " + std::to_string(id) + " recorded: " + std::to_string(recorder_->rows()) + " rows");
       else
-        report_error("task " + std::to_string(id) + " recorded incompletely: " + std::to_string(recorder_->durable_rows()) +
-                     " rows on disk in " + recorder_->path() + ", the rest lost to a write error" +
+        report_error("task " + std::to_string(id) +
+                     " recorded incompletely: " + std::to_string(recorder_->durable_rows()) + " rows on disk in " +
+                     recorder_->path() + ", the rest lost to a write error" +
                      (closed ? "" : " (its end line could not be written either)"));
       recorder_.reset();
       recording_task_ = 0;
@@ -180,7 +181,9 @@ class LearnService {
     const uint32_t task = request_.task_id();
     const fs::path run_path = recording_path(task);
     try {
-      if (!fs::exists(run_path)) throw learning::LearningError("no recording of task " + std::to_string(task) + " in " + config_.directory.string());
+      if (!fs::exists(run_path))
+        throw learning::LearningError("no recording of task " + std::to_string(task) + " in " +
+                                      config_.directory.string());
       const std::string end = last_line(run_path);
       if (end.rfind("# end succeeded", 0) != 0)
         throw learning::LearningError("task " + std::to_string(task) + " did not succeed (" +
@@ -197,9 +200,9 @@ class LearnService {
       trajectory.save_file((config_.directory / "trajectory-latest.csv").string());
       publish(trajectory, task);
       ok_ = true;
-      message_ = "learnt from task " + std::to_string(task) + ": " + std::to_string(trajectory.control_points().size()) +
-                 " control points over " + std::to_string(trajectory.t_end() - trajectory.t0()) + " s, saved to " +
-                 out.string();
+      message_ = "learnt from task " + std::to_string(task) + ": " +
+                 std::to_string(trajectory.control_points().size()) + " control points over " +
+                 std::to_string(trajectory.t_end() - trajectory.t0()) + " s, saved to " + out.string();
       log_info(message_);
     } catch (const std::exception& e) {
       ok_ = false;

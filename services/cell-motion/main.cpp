@@ -47,9 +47,12 @@ const char* kUsage =
 // come at once, the oldest are dropped (the newest win).
 class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
  public:
-  MotionCycle(motion::Servo& servo, drivers::ArmDriver& arm,
-              cell::dds::Writer<msg::RobotStatePubSubType>& state_writer, const motion::CyclePacerConfig& pacer)
-      : servo_(servo), arm_(arm), state_writer_(state_writer), pacer_(pacer, monotonic_ns()),
+  MotionCycle(motion::Servo& servo, drivers::ArmDriver& arm, cell::dds::Writer<msg::RobotStatePubSubType>& state_writer,
+              const motion::CyclePacerConfig& pacer)
+      : servo_(servo),
+        arm_(arm),
+        state_writer_(state_writer),
+        pacer_(pacer, monotonic_ns()),
         timer_(timerfd_create(CLOCK_MONOTONIC, TFD_CLOEXEC | TFD_NONBLOCK)) {
     if (timer_ < 0) throw std::runtime_error(std::string("timerfd_create: ") + std::strerror(errno));
   }
@@ -76,8 +79,10 @@ class MotionCycle : public eprosima::fastdds::dds::DataReaderListener {
       ring_[slot] = staged_[i % kCapacity];
       source_[slot] = staged_source_[i % kCapacity];
       arrival_ns_[slot] = arrival;
-      if (size_ < kCapacity) ++size_;
-      else head_ = (head_ + 1) % kCapacity;
+      if (size_ < kCapacity)
+        ++size_;
+      else
+        head_ = (head_ + 1) % kCapacity;
     }
     newest_arrival_ns_ = arrival;
     if (!running_) return;
@@ -231,8 +236,8 @@ int run(const ServiceArgs& args) {
   cell::dds::Reader<msg::MotionCommandPubSubType> commands(participant, topics::kRobotCommand, qos::kCommandReader,
                                                            &cycle);
   log_info("driver " + arm->description() + ", servo at " + std::to_string(int(1.0 / servo_config.period)) +
-           " Hz locked to the command stream's phase (window -" + std::to_string(pacer_config.early_ns / 1000) +
-           "/+" + std::to_string(pacer_config.late_ns / 1000) + " us), command timeout " +
+           " Hz locked to the command stream's phase (window -" + std::to_string(pacer_config.early_ns / 1000) + "/+" +
+           std::to_string(pacer_config.late_ns / 1000) + " us), command timeout " +
            std::to_string(servo_config.command_timeout * 1e3) + " ms");
   notify_ready("servoing");
   cycle.run_until_stopped();

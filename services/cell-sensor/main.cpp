@@ -56,8 +56,8 @@ class Acquisition {
     if (p.tared && !was_tared_) {
       const auto& b = pipeline_.bias();
       char buf[200];
-      std::snprintf(buf, sizeof buf, "tared: bias F = (%.2f, %.2f, %.2f) N, M = (%.3f, %.3f, %.3f) N*m",
-                    b.force(0), b.force(1), b.force(2), b.torque(0), b.torque(1), b.torque(2));
+      std::snprintf(buf, sizeof buf, "tared: bias F = (%.2f, %.2f, %.2f) N, M = (%.3f, %.3f, %.3f) N*m", b.force(0),
+                    b.force(1), b.force(2), b.torque(0), b.torque(1), b.torque(2));
       log_info(buf);
       notify_status("running");
     }
@@ -132,7 +132,8 @@ int run(const ServiceArgs& args) {
       }
     }
   };
-  const bool pushed = driver->deliver_to([&acquisition](const drivers::RawSample& raw) { acquisition.on_reading(raw); });
+  const bool pushed =
+      driver->deliver_to([&acquisition](const drivers::RawSample& raw) { acquisition.on_reading(raw); });
   notify_ready("acquiring");
 
   if (pushed) {
@@ -151,8 +152,10 @@ int run(const ServiceArgs& args) {
     while (!stop_requested()) {
       notify_watchdog();
       handle_requests();
-      if (driver->read(raw, timeout)) acquisition.on_reading(raw);
-      else acquisition.check_stale(monotonic_ns());
+      if (driver->read(raw, timeout))
+        acquisition.on_reading(raw);
+      else
+        acquisition.check_stale(monotonic_ns());
     }
   }
   notify_stopping();

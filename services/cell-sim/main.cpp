@@ -66,7 +66,8 @@ int run(const ServiceArgs& args) {
   cell::dds::Participant participant(args.domain, "cell-sim", args.profiles_path);
   cell::dds::Writer<msg::RawWrenchPubSubType> raw_writer(participant, topics::kSimRawWrench, qos::kStreamWriter);
   cell::dds::Writer<msg::JointStatePubSubType> joint_writer(participant, topics::kSimJointState, qos::kStreamWriter);
-  cell::dds::Reader<msg::JointCommandPubSubType> joint_commands(participant, topics::kSimJointCommand, qos::kStreamReader);
+  cell::dds::Reader<msg::JointCommandPubSubType> joint_commands(participant, topics::kSimJointCommand,
+                                                                qos::kStreamReader);
   std::unique_ptr<sim::BcapController> controller;
   std::unique_ptr<sim::NetFt> netft;
   if (arm_interface == "bcap") controller = std::make_unique<sim::BcapController>(bcap_config, cell.joint_position());
@@ -119,9 +120,8 @@ int run(const ServiceArgs& args) {
         qd(i) = command.velocity()[i];
       }
       // as a real arm's servo would: refuse it and hold the previous set-point
-      const std::string violation = !(q.allFinite() && qd.allFinite())
-                                        ? "position and velocity must be finite numbers"
-                                        : cell.setpoint_violation(q);
+      const std::string violation = !(q.allFinite() && qd.allFinite()) ? "position and velocity must be finite numbers"
+                                                                       : cell.setpoint_violation(q);
       if (violation.empty()) {
         q_set = q;
         qd_set = qd;

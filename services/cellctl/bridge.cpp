@@ -1,7 +1,8 @@
 // cellctl bridge: the cell's topics for Foxglove and Lichtblick, over the Foxglove
 // WebSocket protocol (common/foxglove). Each topic with a writer becomes a channel whose
 // schema is its type's OMG IDL, resolved from the wire; its samples are forwarded as the
-// CDR bytes DDS delivered, read from DDS only while some client subscribes. Clients may publish on cell/task/request only with
+// CDR bytes DDS delivered, read from DDS only while some client subscribes. Clients may publish on cell/task/request
+// only with
 // --allow-publish, and only what decodes as a TaskRequest is written.
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -109,7 +110,8 @@ class RequestRelay {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     if (matched.current_count == 0)
-      return std::string("no reader of ") + topics::kTaskRequest + " (is cell-force running?): the request was not sent";
+      return std::string("no reader of ") + topics::kTaskRequest +
+             " (is cell-force running?): the request was not sent";
     ix::RawSample s;
     s.bytes.assign(m.data, m.data + m.size);
     std::lock_guard<std::mutex> lock(mutex_);
@@ -128,8 +130,8 @@ class RequestRelay {
 }  // namespace
 
 int cmd_bridge(const IntrospectionArgs& a) {
-  const Flags f = parse_flags(a, "", {"--port", "--address", "--topics", "--wait", "--max-backlog-mb"},
-                              {"--allow-publish"});
+  const Flags f =
+      parse_flags(a, "", {"--port", "--address", "--topics", "--wait", "--max-backlog-mb"}, {"--allow-publish"});
   fox::ServerOptions opt;
   opt.port = static_cast<uint16_t>(f.number("--port", 8765, 0, 65535));
   if (f.has("--address")) opt.address = f.values.at("--address");
@@ -172,7 +174,7 @@ int cmd_bridge(const IntrospectionArgs& a) {
     const auto& t = st.topic;
     fdds::Topic* topic = raw_topic(g, t.name, t.type_name, 4096);
     auto* r = g.subscriber()->create_datareader(topic, reader_qos(t.reliable, t.transient_local, 64), nullptr,
-                                                 fdds::StatusMask::none());
+                                                fdds::StatusMask::none());
     if (!r) throw ix::IntrospectionError("cannot create a reader on " + t.name);
     forwarder.bind(r, st.channel);
     r->set_listener(&forwarder, fdds::StatusMask::data_available());
@@ -209,7 +211,8 @@ int cmd_bridge(const IntrospectionArgs& a) {
         st.topic = t;
         st.channel = server.add_channel(ch);
         if (t.transient_local) open_reader(st);
-        std::cerr << "cellctl bridge: channel " << st.channel << ": " << name << " (" << t.type_name << ")" << std::endl;
+        std::cerr << "cellctl bridge: channel " << st.channel << ": " << name << " (" << t.type_name << ")"
+                  << std::endl;
         streams.emplace(name, st);
       }
     }

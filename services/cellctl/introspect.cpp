@@ -407,8 +407,7 @@ int cmd_play(const IntrospectionArgs& a) {
 }  // namespace
 
 bool is_introspection_command(const std::string& c) {
-  return c == "topics" || c == "echo" || c == "rate" || c == "latency" || c == "record" || c == "play" ||
-         c == "bridge";
+  return c == "topics" || c == "echo" || c == "rate" || c == "latency" || c == "record" || c == "play" || c == "bridge";
 }
 
 int run_introspection(const IntrospectionArgs& args) {

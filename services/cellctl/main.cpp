@@ -170,8 +170,8 @@ int cmd_task(const Options& o) {
   cell::dds::Reader<msg::WrenchPubSubType> wrenches(participant, topics::kWrench, qos::kStreamReader);
   cell::dds::Reader<msg::RobotStatePubSubType> states(participant, topics::kRobotState, qos::kStreamReader);
   if (!tasks.wait_for_controller(o.connect_timeout, [] { return !stop_requested(); })) {
-    std::cerr << "cellctl: no cell-force on domain " << o.domain << " (nothing reads " << topics::kTaskRequest
-              << ")" << std::endl;
+    std::cerr << "cellctl: no cell-force on domain " << o.domain << " (nothing reads " << topics::kTaskRequest << ")"
+              << std::endl;
     return 2;
   }
   tasks.start(id, strategy, parameters);
@@ -205,7 +205,8 @@ int cmd_task(const Options& o) {
     }
     return true;
   };
-  const auto end = tasks.wait_end(id, std::chrono::nanoseconds(static_cast<int64_t>(timeout * 1e9)), on_running, between);
+  const auto end =
+      tasks.wait_end(id, std::chrono::nanoseconds(static_cast<int64_t>(timeout * 1e9)), on_running, between);
   if (csv) std::fclose(csv);
   if (!end) {
     std::cerr << "cellctl: no end of task " << id << " within " << timeout << " s" << std::endl;
@@ -241,10 +242,14 @@ int cmd_learn(const Options& o) {
     if (eq == std::string::npos || !parse_finite_number(a.substr(eq + 1), v) || v <= 0)
       usage_error("learn: expected force_max=N, torque_max=N*m or min_dt=S with a value > 0, got '" + a + "'");
     const std::string name = a.substr(0, eq);
-    if (name == "force_max") r.force_max(v);
-    else if (name == "torque_max") r.torque_max(v);
-    else if (name == "min_dt") r.min_dt(v);
-    else usage_error("learn: unknown parameter '" + name + "' (allowed: force_max, torque_max, min_dt)");
+    if (name == "force_max")
+      r.force_max(v);
+    else if (name == "torque_max")
+      r.torque_max(v);
+    else if (name == "min_dt")
+      r.min_dt(v);
+    else
+      usage_error("learn: unknown parameter '" + name + "' (allowed: force_max, torque_max, min_dt)");
   }
   cell::dds::Participant participant(o.domain, "cellctl", o.profiles);
   cell::dds::Reader<msg::LearnStatusPubSubType> statuses(participant, topics::kLearnStatus, qos::kStatusReader);
@@ -352,9 +357,12 @@ int cmd_strategies() {
     std::cout << s.name << ": " << s.summary << "\n";
     for (const auto& p : s.parameters()) {
       std::cout << "  " << p.name << " [" << p.unit << "] in [" << p.lo << ", " << p.hi << "]";
-      if (p.optional) std::cout << ", optional";
-      else if (!std::isnan(p.fallback)) std::cout << ", default " << p.fallback;
-      else std::cout << ", required";
+      if (p.optional)
+        std::cout << ", optional";
+      else if (!std::isnan(p.fallback))
+        std::cout << ", default " << p.fallback;
+      else
+        std::cout << ", required";
       std::cout << ": " << p.help;
       for (const auto& a : p.aliases) std::cout << " (also read as " << a << ")";
       std::cout << "\n";

@@ -14,8 +14,8 @@
 
 namespace cell::cellctl {
 
-Flags parse_flags(const IntrospectionArgs& a, const std::string& positional_name, const std::set<std::string>& with_value,
-                  const std::set<std::string>& bare) {
+Flags parse_flags(const IntrospectionArgs& a, const std::string& positional_name,
+                  const std::set<std::string>& with_value, const std::set<std::string>& bare) {
   Flags f;
   for (size_t i = 0; i < a.rest.size(); ++i) {
     const std::string& s = a.rest[i];
@@ -32,7 +32,8 @@ Flags parse_flags(const IntrospectionArgs& a, const std::string& positional_name
       throw UsageError(a.command + ": unexpected argument '" + s + "'");
     }
   }
-  if (!positional_name.empty() && f.positional.empty()) throw UsageError(a.command + ": no " + positional_name + " given");
+  if (!positional_name.empty() && f.positional.empty())
+    throw UsageError(a.command + ": no " + positional_name + " given");
   return f;
 }
 

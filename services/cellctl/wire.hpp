@@ -65,8 +65,8 @@ struct Flags {
   }
 };
 
-Flags parse_flags(const IntrospectionArgs& a, const std::string& positional_name, const std::set<std::string>& with_value,
-                  const std::set<std::string>& bare = {});
+Flags parse_flags(const IntrospectionArgs& a, const std::string& positional_name,
+                  const std::set<std::string>& with_value, const std::set<std::string>& bare = {});
 
 std::chrono::milliseconds ms(double seconds);
 

@@ -74,7 +74,8 @@ TEST(LearningCsvCorpus, EveryBadRunRecordingIsRefusedNamingTheFileTheLineAndWhat
 }
 
 TEST(LearningCsvCorpus, EveryBadReferenceTrajectoryIsRefusedNamingTheFileTheLineAndWhatIsAllowed) {
-  expect_each_refused("load_trajectory", [](const std::string& p) { cell::learning::ReferenceTrajectory::load_file(p); });
+  expect_each_refused("load_trajectory",
+                      [](const std::string& p) { cell::learning::ReferenceTrajectory::load_file(p); });
 }
 
 }  // namespace

@@ -142,9 +142,9 @@ struct RowResult {
     o << "{\"row\": " << quote(row) << ", \"fault\": " << quote(fault) << ", \"detected_by\": " << quote(detected_by)
       << ", \"signal\": " << quote(signal) << ", \"stop_ms\": " << num(stop_ms) << ", \"bound\": " << quote(bound_name)
       << ", \"bound_ms\": " << num(bound_ms) << ", \"task_end_ms\": " << num(task_end_ms)
-      << ", \"at_rest_ms\": " << num(at_rest_ms)
-      << ", \"task_state\": " << quote(task_state) << ", \"task_reason\": " << quote(task_reason)
-      << ", \"rows_acknowledged\": " << rows_acknowledged << ", \"rows_on_disk\": " << rows_on_disk
+      << ", \"at_rest_ms\": " << num(at_rest_ms) << ", \"task_state\": " << quote(task_state)
+      << ", \"task_reason\": " << quote(task_reason) << ", \"rows_acknowledged\": " << rows_acknowledged
+      << ", \"rows_on_disk\": " << rows_on_disk
       << ", \"rows_lost\": " << (rows_acknowledged > rows_on_disk ? rows_acknowledged - rows_on_disk : 0)
       << ", \"recovered\": " << (recovered ? "true" : "false") << ", \"notes\": " << quote(notes) << "}";
     return o.str();
@@ -165,10 +165,14 @@ struct RowResult {
   static std::string quote(const std::string& s) {
     std::string out = "\"";
     for (char c : s) {
-      if (c == '"' || c == '\\') out += '\\', out += c;
-      else if (c == '\n') out += "\\n";
-      else if (static_cast<unsigned char>(c) < 0x20) out += ' ';
-      else out += c;
+      if (c == '"' || c == '\\')
+        out += '\\', out += c;
+      else if (c == '\n')
+        out += "\\n";
+      else if (static_cast<unsigned char>(c) < 0x20)
+        out += ' ';
+      else
+        out += c;
     }
     return out + "\"";
   }

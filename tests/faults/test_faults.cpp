@@ -63,12 +63,16 @@ class FaultRow : public ::testing::Test {
     const msg::RobotState now = client_->latest_state();
     if (now.pose()[2] < kStartZ - 0.001) {
       // off the pins first, straight up and slowly: the pins hold the plug by friction
-      const uint32_t lift = client_->start_task("move", {{"x", now.pose()[0]}, {"y", now.pose()[1]}, {"z", kStartZ},
-                                                         {"theta", 0.0}, {"speed", 0.01}, {"contact_force", 150.0}});
+      const uint32_t lift = client_->start_task("move", {{"x", now.pose()[0]},
+                                                         {"y", now.pose()[1]},
+                                                         {"z", kStartZ},
+                                                         {"theta", 0.0},
+                                                         {"speed", 0.01},
+                                                         {"contact_force", 150.0}});
       const msg::TaskStatus st = client_->wait_task(lift, 30s);
       if (st.state() != msg::TASK_SUCCEEDED)
-        return ::testing::AssertionFailure() << "lift off the pins: " << cell::dds::to_string(st.state()) << ": "
-                                             << st.reason().to_string();
+        return ::testing::AssertionFailure()
+               << "lift off the pins: " << cell::dds::to_string(st.state()) << ": " << st.reason().to_string();
     }
     const uint32_t id = client_->start_task(
         "move", {{"x", kPinsX + offset}, {"y", kPinsY}, {"z", kStartZ}, {"theta", 0.0}, {"speed", 0.05}});
@@ -112,7 +116,8 @@ class FaultRow : public ::testing::Test {
         moving = s.mode() == msg::MODE_TWIST && s.twist()[2] < -0.005;
       }
       bool ended = false;
-      for (const auto& t : wire_->tasks()) ended = ended || (t.sample.task_id() == task_ && cell::dds::is_final(t.sample.state()));
+      for (const auto& t : wire_->tasks())
+        ended = ended || (t.sample.task_id() == task_ && cell::dds::is_final(t.sample.state()));
       if (moving && !ended) return;
       why = "the insertion did not get the arm moving down, or ended by itself before the fault";
       if (!ended) {
@@ -202,7 +207,8 @@ class FaultRow : public ::testing::Test {
     for (const auto& t : wire_->tasks())
       if (t.sample.task_id() == task_ && cell::dds::is_final(t.sample.state())) {
         force_ns = t.rx_ns;
-        force_signal = std::string("task ") + cell::dds::to_string(t.sample.state()) + ": " + t.sample.reason().to_string();
+        force_signal =
+            std::string("task ") + cell::dds::to_string(t.sample.state()) + ": " + t.sample.reason().to_string();
         break;
       }
     if (motion_ns >= 0 && (force_ns < 0 || motion_ns <= force_ns)) {
@@ -246,8 +252,8 @@ class FaultRow : public ::testing::Test {
     result_.bound_name = name;
     result_.bound_ms = bound_s * 1e3;
     ASSERT_GE(result_.stop_ms, 0) << "the robot was never seen stopped after the fault";
-    EXPECT_LE(result_.stop_ms, result_.bound_ms)
-        << "robot stopped " << result_.stop_ms << " ms after the fault; bound " << name << " " << result_.bound_ms << " ms";
+    EXPECT_LE(result_.stop_ms, result_.bound_ms) << "robot stopped " << result_.stop_ms << " ms after the fault; bound "
+                                                 << name << " " << result_.bound_ms << " ms";
   }
 
   std::string log_dir_, state_dir_;
@@ -306,8 +312,8 @@ TEST_P(ProcessFaultRow, StopsTheRobotWithinItsBoundLosesNoAcknowledgedRowAndTheC
     // timeout runs from there (a command in flight when the signal was sent still arrives)
     if (result_.stop_ms >= 0 && commands_ceased_ms_ > 0) {
       result_.stop_ms -= commands_ceased_ms_;
-      result_.notes += "stop timed from the last command applied, " + std::to_string(commands_ceased_ms_) +
-                       " ms after the signal; ";
+      result_.notes +=
+          "stop timed from the last command applied, " + std::to_string(commands_ceased_ms_) + " ms after the signal; ";
     }
     expect_stop_within("motion.command_timeout + 2 servo periods", command);
   } else if (f.service == "cell-motion") {
@@ -329,7 +335,8 @@ TEST_P(ProcessFaultRow, StopsTheRobotWithinItsBoundLosesNoAcknowledgedRowAndTheC
     result_.notes += "the operator's client asked: " + told.reason().to_string() + "; ";
   } else if (f.service != "cell-learn") {
     EXPECT_TRUE(cell::dds::is_final(end.state()) && end.state() != msg::TASK_SUCCEEDED)
-        << "the task did not report the fault: " << cell::dds::to_string(end.state()) << " " << end.reason().to_string();
+        << "the task did not report the fault: " << cell::dds::to_string(end.state()) << " "
+        << end.reason().to_string();
   }
   // cell-learn has seen the task's end (if it was alive to see it) before the file is read
   std::this_thread::sleep_for(300ms);
@@ -337,16 +344,16 @@ TEST_P(ProcessFaultRow, StopsTheRobotWithinItsBoundLosesNoAcknowledgedRowAndTheC
   ASSERT_NO_FATAL_FAILURE(check_recovery());
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Faults, ProcessFaultRow,
-    ::testing::Values(ProcessFault{"cell-sim", 0}, ProcessFault{"cell-sensor", 0}, ProcessFault{"cell-motion", 0},
-                      ProcessFault{"cell-force", 0}, ProcessFault{"cell-learn", 0}, ProcessFault{"cell-sim", 500},
-                      ProcessFault{"cell-sensor", 500}, ProcessFault{"cell-motion", 500},
-                      ProcessFault{"cell-force", 500}, ProcessFault{"cell-learn", 500},
-                      ProcessFault{"cell-sim", 3000}, ProcessFault{"cell-sensor", 3000},
-                      ProcessFault{"cell-motion", 3000}, ProcessFault{"cell-force", 3000},
-                      ProcessFault{"cell-learn", 3000}),
-    [](const ::testing::TestParamInfo<ProcessFault>& i) { return row_name(i.param); });
+INSTANTIATE_TEST_SUITE_P(Faults, ProcessFaultRow,
+                         ::testing::Values(ProcessFault{"cell-sim", 0}, ProcessFault{"cell-sensor", 0},
+                                           ProcessFault{"cell-motion", 0}, ProcessFault{"cell-force", 0},
+                                           ProcessFault{"cell-learn", 0}, ProcessFault{"cell-sim", 500},
+                                           ProcessFault{"cell-sensor", 500}, ProcessFault{"cell-motion", 500},
+                                           ProcessFault{"cell-force", 500}, ProcessFault{"cell-learn", 500},
+                                           ProcessFault{"cell-sim", 3000}, ProcessFault{"cell-sensor", 3000},
+                                           ProcessFault{"cell-motion", 3000}, ProcessFault{"cell-force", 3000},
+                                           ProcessFault{"cell-learn", 3000}),
+                         [](const ::testing::TestParamInfo<ProcessFault>& i) { return row_name(i.param); });
 
 // --- device faults played by the simulator ----------------------------------------------
 
@@ -392,7 +399,8 @@ void DeviceFaultRow::run_row(const DeviceFault& f) {
     result_.fault = f.kind == msg::SIM_FAULT_JOINTS_SILENT
                         ? "the arm's joint state stops mid-task"
                         : "the arm's joint state freezes mid-task (same values, fresh stamps)";
-    expect_stop_within("motion.state_timeout + 2 servo periods", kDeadlines.state_timeout + 2 * kDeadlines.servo_period);
+    expect_stop_within("motion.state_timeout + 2 servo periods",
+                       kDeadlines.state_timeout + 2 * kDeadlines.servo_period);
   }
   EXPECT_TRUE(cell::dds::is_final(end.state()) && end.state() != msg::TASK_SUCCEEDED)
       << "the task did not report the fault: " << cell::dds::to_string(end.state()) << " " << end.reason().to_string();
@@ -423,18 +431,21 @@ bool wait_matched(W& w) {
 }
 
 struct BadSample {
-  std::string kind;  // nan, inf, huge, workspace, seq_backwards, stamp_future, stamp_hour_ago
+  std::string kind;    // nan, inf, huge, workspace, seq_backwards, stamp_future, stamp_hour_ago
   bool must_not_move;  // non-finite or out of range
 };
-const std::vector<BadSample> kKinds = {{"nan", true},           {"inf", true},           {"huge", true},
-                                       {"seq_backwards", false}, {"stamp_future", false}, {"stamp_hour_ago", false}};
+const std::vector<BadSample> kKinds = {{"nan", true},           {"inf", true},
+                                       {"huge", true},          {"seq_backwards", false},
+                                       {"stamp_future", false}, {"stamp_hour_ago", false}};
 
 void stamp(msg::Header& h, const std::string& kind, int i) {
   const int64_t now = realtime_ns();
   // one writer's seq, increasing over the whole row, except where it is meant to go back
   static uint64_t next_seq = 1000000;
   h.seq(kind == "seq_backwards" ? uint64_t(1000 - i) : ++next_seq);
-  h.stamp_ns(kind == "stamp_future" ? now + 3600'000'000'000LL : kind == "stamp_hour_ago" ? now - 3600'000'000'000LL : now);
+  h.stamp_ns(kind == "stamp_future"     ? now + 3600'000'000'000LL
+             : kind == "stamp_hour_ago" ? now - 3600'000'000'000LL
+                                        : now);
 }
 double bad_value(const std::string& kind, double valid) {
   return kind == "nan" ? std::nan("") : kind == "inf" ? HUGE_VAL : kind == "huge" ? 1e300 : valid;
@@ -464,8 +475,9 @@ class BadInputRow : public FaultRow {
 
 TEST_F(BadInputRow, BadMotionCommandsNeverMoveTheArmAndAreReportedOncePerBurst) {
   result_.row = "input_robot_command";
-  result_.fault = "own writer on cell/robot/command: a NaN twist mid-task; then NaN, Inf, 1e300 twists, an "
-                  "out-of-workspace pose, seq backwards, stamps +1 h and -1 h, at rest";
+  result_.fault =
+      "own writer on cell/robot/command: a NaN twist mid-task; then NaN, Inf, 1e300 twists, an "
+      "out-of-workspace pose, seq backwards, stamps +1 h and -1 h, at rest";
   ASSERT_NO_FATAL_FAILURE(start_cell());
   cell::dds::Writer<msg::MotionCommandPubSubType> w(client_->participant(), topics::kRobotCommand, qos::kCommandWriter);
   ASSERT_TRUE(wait_matched(w));
@@ -481,7 +493,8 @@ TEST_F(BadInputRow, BadMotionCommandsNeverMoveTheArmAndAreReportedOncePerBurst) 
   }
   const msg::TaskStatus end = wait_task_end(30s);
   analyse_stop();
-  expect_stop_within("motion.command_timeout + 2 servo periods", kDeadlines.command_timeout + 2 * kDeadlines.servo_period);
+  expect_stop_within("motion.command_timeout + 2 servo periods",
+                     kDeadlines.command_timeout + 2 * kDeadlines.servo_period);
   EXPECT_NE(end.state(), msg::TASK_SUCCEEDED) << "the task went on as if the robot had not been stopped";
   std::this_thread::sleep_for(300ms);
   // at rest: each kind of bad command
@@ -526,8 +539,9 @@ TEST_F(BadInputRow, BadMotionCommandsNeverMoveTheArmAndAreReportedOncePerBurst) 
 
 TEST_F(BadInputRow, BadWrenchesNeverMoveTheArmAndStopTheTask) {
   result_.row = "input_sensor_wrench";
-  result_.fault = "own writer on cell/sensor/wrench mid-task: NaN, Inf, 1e300 forces, seq backwards, stamps +1 h "
-                  "and -1 h (a new insertion for each kind)";
+  result_.fault =
+      "own writer on cell/sensor/wrench mid-task: NaN, Inf, 1e300 forces, seq backwards, stamps +1 h "
+      "and -1 h (a new insertion for each kind)";
   ASSERT_NO_FATAL_FAILURE(start_cell());
   cell::dds::Writer<msg::WrenchPubSubType> w(client_->participant(), topics::kWrench, qos::kStreamWriter);
   ASSERT_TRUE(wait_matched(w));
@@ -545,9 +559,9 @@ TEST_F(BadInputRow, BadWrenchesNeverMoveTheArmAndStopTheTask) {
     }
     const msg::TaskStatus end = wait_task_end(60s);
     analyse_stop();
-    note(k.kind + ": task " + cell::dds::to_string(end.state()) + " (" + end.reason().to_string() + "), stopped after " +
-         std::to_string(int(result_.stop_ms)) + " ms, " + std::to_string(count_lines(log, "task " + std::to_string(task_), from)) +
-         " log lines");
+    note(k.kind + ": task " + cell::dds::to_string(end.state()) + " (" + end.reason().to_string() +
+         "), stopped after " + std::to_string(int(result_.stop_ms)) + " ms, " +
+         std::to_string(count_lines(log, "task " + std::to_string(task_), from)) + " log lines");
     if (k.must_not_move) {
       EXPECT_NE(end.state(), msg::TASK_SUCCEEDED) << k.kind << ": the task went on with a bad wrench";
       EXPECT_GE(result_.stop_ms, 0) << k.kind << ": robot never stopped";
@@ -561,8 +575,9 @@ TEST_F(BadInputRow, BadWrenchesNeverMoveTheArmAndStopTheTask) {
 
 TEST_F(BadInputRow, BadJointStatesNeverMoveTheArmAndAreReportedOncePerBurst) {
   result_.row = "input_sim_joint_state";
-  result_.fault = "own writer on cell/sim/joint_state at rest: NaN, Inf, 1e300 positions, seq backwards, stamps "
-                  "+1 h and -1 h";
+  result_.fault =
+      "own writer on cell/sim/joint_state at rest: NaN, Inf, 1e300 positions, seq backwards, stamps "
+      "+1 h and -1 h";
   ASSERT_NO_FATAL_FAILURE(start_cell());
   cell::dds::Writer<msg::JointStatePubSubType> w(client_->participant(), topics::kSimJointState, qos::kStreamWriter);
   ASSERT_TRUE(wait_matched(w));
@@ -595,10 +610,12 @@ TEST_F(BadInputRow, BadJointStatesNeverMoveTheArmAndAreReportedOncePerBurst) {
 
 TEST_F(BadInputRow, BadJointSetPointsNeverMoveTheArmAndAreReportedOncePerBurst) {
   result_.row = "input_sim_joint_command";
-  result_.fault = "own writer on cell/sim/joint_command at rest: NaN, Inf, 1e300 set-points, seq backwards, stamps "
-                  "+1 h and -1 h";
+  result_.fault =
+      "own writer on cell/sim/joint_command at rest: NaN, Inf, 1e300 set-points, seq backwards, stamps "
+      "+1 h and -1 h";
   ASSERT_NO_FATAL_FAILURE(start_cell());
-  cell::dds::Writer<msg::JointCommandPubSubType> w(client_->participant(), topics::kSimJointCommand, qos::kStreamWriter);
+  cell::dds::Writer<msg::JointCommandPubSubType> w(client_->participant(), topics::kSimJointCommand,
+                                                   qos::kStreamWriter);
   ASSERT_TRUE(wait_matched(w));
   ASSERT_TRUE(move_to_start());
   const std::string log = procs_->log_of("cell-sim");
@@ -628,8 +645,9 @@ TEST_F(BadInputRow, BadJointSetPointsNeverMoveTheArmAndAreReportedOncePerBurst) 
 
 TEST_F(BadInputRow, BadTaskRequestsAreRejectedAndAFloodLeavesTheRunningTaskAlone) {
   result_.row = "input_task_request";
-  result_.fault = "own writer on cell/task/request: NaN, Inf, 1e300, out-of-workspace parameters at rest; 10 000 "
-                  "requests within a second during an insertion";
+  result_.fault =
+      "own writer on cell/task/request: NaN, Inf, 1e300, out-of-workspace parameters at rest; 10 000 "
+      "requests within a second during an insertion";
   ASSERT_NO_FATAL_FAILURE(start_cell());
   cell::dds::TaskClient rogue(client_->participant());
   ASSERT_TRUE(rogue.wait_for_controller(10s));
@@ -763,7 +781,8 @@ TEST_F(FaultRow, NetFtFallingSilentStopsTheRobotWithinTheStaleTimeoutAndTheCellW
 class SmallDisk {
  public:
   SmallDisk(const std::string& dir, size_t bytes) : dir_(dir) {
-    const std::string cmd = "mount -t tmpfs -o size=" + std::to_string(bytes) + ",mode=0755 cell-faults-tmpfs '" + dir + "'";
+    const std::string cmd =
+        "mount -t tmpfs -o size=" + std::to_string(bytes) + ",mode=0755 cell-faults-tmpfs '" + dir + "'";
     mounted_ = std::system(cmd.c_str()) == 0;
   }
   ~SmallDisk() {
@@ -800,11 +819,13 @@ TEST_F(FaultRow, CellLearnsFullDiskIsAnErrorOnItsStatusAndLosesNothingAcknowledg
   std::this_thread::sleep_for(500ms);
   result_.bound_name = "task unaffected";
   result_.task_state = cell::dds::to_string(end.state());
-  EXPECT_EQ(end.state(), msg::TASK_SUCCEEDED) << "a full disk of cell-learn's disturbed the task: " << end.reason().to_string();
+  EXPECT_EQ(end.state(), msg::TASK_SUCCEEDED)
+      << "a full disk of cell-learn's disturbed the task: " << end.reason().to_string();
   // an error on the status topic, naming the recording and the cause
   std::string status_error;
   for (const auto& l : wire_->learn())
-    if (l.sample.message().to_string().find("No space left") != std::string::npos) status_error = l.sample.message().to_string();
+    if (l.sample.message().to_string().find("No space left") != std::string::npos)
+      status_error = l.sample.message().to_string();
   result_.detected_by = status_error.empty() ? "nobody" : "cell-learn";
   result_.signal = status_error;
   EXPECT_FALSE(status_error.empty()) << "no error on cell/learning/status";

@@ -63,8 +63,8 @@ class FakeController {
 
   // the script, set before the driver connects
   Fault fault = Fault::none;
-  int fault_at = 5;                                   ///< which slvMove gets the fault
-  std::vector<double> arm_length{450.0, 350.0};       ///< [mm]
+  int fault_at = 5;                              ///< which slvMove gets the fault
+  std::vector<double> arm_length{450.0, 350.0};  ///< [mm]
   std::vector<double> low{-132.0, -149.0, 0.0, -360.0}, high{132.0, 149.0, 420.0, 360.0};  // J-type
   std::vector<double> joints{10.0, 20.0, 100.0, 30.0};  ///< CurJnt, and the measured joints before any slvMove
   std::vector<int> lost;  ///< UDP: the requests (counted from 1, every datagram) left unanswered, as lost
@@ -147,8 +147,10 @@ class FakeController {
   }
 
   void send_bytes(const uint8_t* data, std::size_t size) {
-    if (udp_) sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_);
-    else send(fd_, data, size, MSG_NOSIGNAL);
+    if (udp_)
+      sendto(fd_, data, size, 0, reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_);
+    else
+      send(fd_, data, size, MSG_NOSIGNAL);
   }
   void reply(uint16_t serial, int32_t hr, std::vector<Variant> args) {
     Packet p;
@@ -173,20 +175,31 @@ class FakeController {
       log_.push_back(entry);
     }
     switch (r.id) {
-      case kControllerConnect: reply(r.serial, kOk, {Variant::ui4(11)}); return true;
-      case kControllerGetRobot: reply(r.serial, kOk, {Variant::ui4(22)}); return true;
+      case kControllerConnect:
+        reply(r.serial, kOk, {Variant::ui4(11)});
+        return true;
+      case kControllerGetRobot:
+        reply(r.serial, kOk, {Variant::ui4(22)});
+        return true;
       case kRobotGetVariable:
         variable_ = r.args.size() > 1 ? r.args[1].text : "";
         reply(r.serial, kOk, {Variant::ui4(33)});
         return true;
       case kVariableGetValue:
-        if (variable_ == "@ARM_LENGTH") reply(r.serial, kOk, {Variant::r8_array(arm_length)});
-        else if (variable_ == "@SOFT_LIMIT_LOW") reply(r.serial, kOk, {Variant::r8_array(low)});
-        else if (variable_ == "@SOFT_LIMIT_HIGH") reply(r.serial, kOk, {Variant::r8_array(high)});
-        else reply(r.serial, static_cast<int32_t>(0x80000204u), {});
+        if (variable_ == "@ARM_LENGTH")
+          reply(r.serial, kOk, {Variant::r8_array(arm_length)});
+        else if (variable_ == "@SOFT_LIMIT_LOW")
+          reply(r.serial, kOk, {Variant::r8_array(low)});
+        else if (variable_ == "@SOFT_LIMIT_HIGH")
+          reply(r.serial, kOk, {Variant::r8_array(high)});
+        else
+          reply(r.serial, static_cast<int32_t>(0x80000204u), {});
         return true;
-      case kRobotExecute: break;
-      default: reply(r.serial, kOk, {}); return true;
+      case kRobotExecute:
+        break;
+      default:
+        reply(r.serial, kOk, {});
+        return true;
     }
     const std::string command = r.args.size() > 1 ? r.args[1].text : "";
     if (command == "CurJnt") {
@@ -208,7 +221,9 @@ class FakeController {
         case Fault::hresult:
           reply(r.serial, static_cast<int32_t>(kESpeedLimitOver), {Variant::bstr("J2 command speed limit over")});
           return true;
-        case Fault::wrong_serial: reply(static_cast<uint16_t>(r.serial + 7), kOk, {Variant::r8_array(joints)}); return true;
+        case Fault::wrong_serial:
+          reply(static_cast<uint16_t>(r.serial + 7), kOk, {Variant::r8_array(joints)});
+          return true;
         case Fault::malformed: {
           const uint8_t junk[] = {0x01, 0x10, 0x00, 0x00, 0x00, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x07};
           send_bytes(junk, sizeof junk);
@@ -217,9 +232,12 @@ class FakeController {
         case Fault::late_reply:
           reply(static_cast<uint16_t>(r.serial - 1), kOk, {Variant::r8_array({0.0, 0.0, 0.0, 0.0})});
           break;
-        case Fault::silent: return true;
-        case Fault::drop: return false;
-        case Fault::none: break;
+        case Fault::silent:
+          return true;
+        case Fault::drop:
+          return false;
+        case Fault::none:
+          break;
       }
     }
     joints = r.args[2].reals;  // the arm follows its set-point exactly
@@ -292,9 +310,11 @@ TEST(BcapDriver, SetsUpSlaveModeStreamsTheNewestSetPointAndGivesTheArmBack) {
   }
   const std::vector<std::string> log = fake.log();
   const std::vector<std::string> setup(log.begin(), log.begin() + std::min<std::size_t>(log.size(), 16));
-  const std::vector<std::string> expected_setup = {"3", "7",  "62", "101", "111", "62", "101", "111", "62",
-                                                   "101", "111", "64 CurJnt", "64 TakeArm", "64 Motor 1",
-                                                   "64 slvChangeMode 2", "64 slvMove"};
+  const std::vector<std::string> expected_setup = {
+      "3",         "7",         "62",         "101",        "111",
+      "62",        "101",       "111",        "62",         "101",
+      "111",       "64 CurJnt", "64 TakeArm", "64 Motor 1", "64 slvChangeMode 2",
+      "64 slvMove"};
   EXPECT_EQ(setup, expected_setup);
   ASSERT_GE(log.size(), 5u);
   const std::vector<std::string> teardown(log.end() - 5, log.end());
@@ -384,8 +404,8 @@ void PrintTo(const ErrorCase& e, std::ostream* os) { *os << e.reason; }
 class BcapDriverError : public ::testing::TestWithParam<ErrorCase> {};
 
 std::string error_case_name(const ::testing::TestParamInfo<ErrorCase>& p) {
-  static const char* const kNames[] = {"None", "FailedHresult", "WrongSerial", "MalformedReply", "NoReply",
-                                       "DroppedConnection", "LateReply"};
+  static const char* const kNames[] = {"None",    "FailedHresult",     "WrongSerial", "MalformedReply",
+                                       "NoReply", "DroppedConnection", "LateReply"};
   return kNames[static_cast<int>(p.param.fault)];
 }
 
@@ -478,9 +498,23 @@ TEST(BcapDriverUdp, SetsUpThroughLostDatagramsIgnoresALateReplyAndGivesTheArmBac
   }
   const std::vector<std::string> log = fake.log();
   const std::vector<std::string> setup(log.begin(), log.begin() + std::min<std::size_t>(log.size(), 18));
-  const std::vector<std::string> expected_setup = {"lost", "3",   "7",   "62",        "101",        "111",
-                                                   "62",   "101", "111", "62",        "101",        "111",
-                                                   "lost", "64 CurJnt", "64 TakeArm", "64 Motor 1", "64 slvChangeMode 2",
+  const std::vector<std::string> expected_setup = {"lost",
+                                                   "3",
+                                                   "7",
+                                                   "62",
+                                                   "101",
+                                                   "111",
+                                                   "62",
+                                                   "101",
+                                                   "111",
+                                                   "62",
+                                                   "101",
+                                                   "111",
+                                                   "lost",
+                                                   "64 CurJnt",
+                                                   "64 TakeArm",
+                                                   "64 Motor 1",
+                                                   "64 slvChangeMode 2",
                                                    "64 slvMove"};
   EXPECT_EQ(setup, expected_setup);
   const std::vector<uint16_t> reserved = fake.reserved();
@@ -557,8 +591,9 @@ TEST(BcapDriverConfig, NamesTheFileTheFieldAndWhatIsAllowed) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(error_of("    address: denso.local\n").find("cell.yaml: motion.bcap.address: expected the controller's IPv4"),
-            std::string::npos)
+  EXPECT_NE(
+      error_of("    address: denso.local\n").find("cell.yaml: motion.bcap.address: expected the controller's IPv4"),
+      std::string::npos)
       << error_of("    address: denso.local\n");
   const std::string cycle = error_of("    address: 192.168.0.1\n    cycle: 0.5\n");
   EXPECT_NE(cycle.find("motion.bcap.cycle"), std::string::npos) << cycle;

@@ -34,7 +34,8 @@ struct CtlResult {
 
 /// Runs cellctl on `domain` with `args` (shell words), waits for it.
 CtlResult cellctl(int domain, const std::string& args) {
-  const std::string cmd = "timeout -s KILL 60 " + kCellctl + " --domain " + std::to_string(domain) + " " + args + " 2>&1";
+  const std::string cmd =
+      "timeout -s KILL 60 " + kCellctl + " --domain " + std::to_string(domain) + " " + args + " 2>&1";
   CtlResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -80,7 +81,8 @@ std::string sql(const std::string& path, const std::string& query) {
   std::string out;
   if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) return "open failed";
   sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v2(db, query.c_str(), -1, &s, nullptr) != SQLITE_OK) out = sqlite3_errmsg(db);
+  if (sqlite3_prepare_v2(db, query.c_str(), -1, &s, nullptr) != SQLITE_OK)
+    out = sqlite3_errmsg(db);
   else if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0))
     out = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
   sqlite3_finalize(s);
@@ -128,11 +130,11 @@ TEST_F(CellctlTest, TopicsListsTheCellsTopicsWithTheirTypes) {
   start_cell();
   const CtlResult r = cellctl(domain_, "topics --wait 3");
   ASSERT_EQ(r.code, 0) << r.out;
-  for (const auto& [topic, type] : std::vector<std::pair<std::string, std::string>>{
-           {"cell/sensor/wrench", "cell::msg::Wrench"},
-           {"cell/robot/state", "cell::msg::RobotState"},
-           {"cell/sim/ft_raw", "cell::msg::RawWrench"},
-           {"cell/sim/joint_state", "cell::msg::JointState"}}) {
+  for (const auto& [topic, type] :
+       std::vector<std::pair<std::string, std::string>>{{"cell/sensor/wrench", "cell::msg::Wrench"},
+                                                        {"cell/robot/state", "cell::msg::RobotState"},
+                                                        {"cell/sim/ft_raw", "cell::msg::RawWrench"},
+                                                        {"cell/sim/joint_state", "cell::msg::JointState"}}) {
     // topic, type, one writer, at least zero readers, a type object from the wire
     std::regex line(topic + "\\s+" + type + "\\s+1\\s+\\d+\\s+yes");
     EXPECT_TRUE(std::regex_search(r.out, line)) << topic << " " << type << " not listed:\n" << r.out;
@@ -145,7 +147,8 @@ TEST_F(CellctlTest, EchoPrintsAWrenchWithFieldNames) {
   start_cell();
   const CtlResult r = cellctl(domain_, "echo cell/sensor/wrench --count 1");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(std::regex_search(r.out, std::regex("header:\\n  seq: [1-9][0-9]*\\n  stamp_ns: [1-9][0-9]+\\n"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("header:\\n  seq: [1-9][0-9]*\\n  stamp_ns: [1-9][0-9]+\\n")))
+      << r.out;
   const std::string num = "-?[0-9.]+(e[-+][0-9]+)?";
   EXPECT_TRUE(std::regex_search(r.out, std::regex("force: \\[" + num + ", " + num + ", " + num + "\\]"))) << r.out;
   EXPECT_TRUE(std::regex_search(r.out, std::regex("torque: \\[" + num + ", " + num + ", " + num + "\\]"))) << r.out;
@@ -199,7 +202,8 @@ TEST_F(CellctlTest, EchoDecodesATypeCellctlWasNeverBuiltWith) {
   s.counts({3, 1, 4, 1, 5});
   s.ok(true);
 
-  const auto echo = spawn_cellctl(domain_, {"echo", "test/probe", "--count", "1", "--wire-types-only"}, log_dir() + "/echo.log");
+  const auto echo =
+      spawn_cellctl(domain_, {"echo", "test/probe", "--count", "1", "--wire-types-only"}, log_dir() + "/echo.log");
   int code = -1;
   const auto until = std::chrono::steady_clock::now() + 30s;
   while (std::chrono::steady_clock::now() < until) {
@@ -263,8 +267,8 @@ std::vector<std::vector<uint8_t>> record_known_wrenches(int domain, const std::s
 /// are `sent`, byte for byte.
 void expect_played_back_identical(int domain, const std::string& file, const std::string& second,
                                   const std::vector<std::vector<uint8_t>>& sent) {
-  const auto rec2 = spawn_cellctl(domain, {"record", second, "--topics", topics::kWrench, "--wait", "30"},
-                                  second + ".log");
+  const auto rec2 =
+      spawn_cellctl(domain, {"record", second, "--topics", topics::kWrench, "--wait", "30"}, second + ".log");
   const CtlResult play = cellctl(domain, "play " + file + " --wait 20 --rate 2");
   EXPECT_EQ(play.code, 0) << play.out;
   std::this_thread::sleep_for(500ms);
@@ -334,7 +338,8 @@ Dumped mcap_dump(const std::string& file, bool truncated) {
     for (std::string c; std::getline(ss, c, '\t');) f.push_back(c);
     if (f.size() != 4) continue;
     std::vector<uint8_t> bytes;
-    for (size_t i = 0; i + 1 < f[3].size(); i += 2) bytes.push_back(static_cast<uint8_t>(std::stoi(f[3].substr(i, 2), nullptr, 16)));
+    for (size_t i = 0; i + 1 < f[3].size(); i += 2)
+      bytes.push_back(static_cast<uint8_t>(std::stoi(f[3].substr(i, 2), nullptr, 16)));
     d.messages.emplace_back(f[0], bytes);
   }
   return d;
@@ -392,14 +397,17 @@ TEST_F(CellctlTest, KilledMcapRecorderLeavesAFileReadableUpToItsLastChunk) {
 
 TEST_F(CellctlTest, ARequestWithNoServiceToAnswerItNamesTheServiceAndExitsWith2) {
   // nothing runs on this domain: each verb waits --connect-timeout, then says whom it missed
-  for (const auto& [args, service] : {std::pair<std::string, std::string>{"task move x=0.55 y=0 z=0.1 theta=0", "cell-force"},
-                                      {"tare", "cell-sensor"}, {"learn 7", "cell-learn"}}) {
+  for (const auto& [args, service] :
+       {std::pair<std::string, std::string>{"task move x=0.55 y=0 z=0.1 theta=0", "cell-force"},
+        {"tare", "cell-sensor"},
+        {"learn 7", "cell-learn"}}) {
     const auto t0 = std::chrono::steady_clock::now();
     const CtlResult r = cellctl(domain_, "--connect-timeout 0.5 " + args);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(r.code, 2) << "cellctl " << args << ":\n" << r.out;
     EXPECT_NE(r.out.find("no " + service + " on domain " + std::to_string(domain_)), std::string::npos)
-        << "cellctl " << args << ":\n" << r.out;
+        << "cellctl " << args << ":\n"
+        << r.out;
     EXPECT_LT(s, 8.0) << "cellctl " << args << " waited past its --connect-timeout of 0.5 s";
   }
 }
@@ -409,10 +417,10 @@ TEST_F(CellctlTest, BadUsageExitsWith2) {
   for (const std::string& args :
        {std::string("echo"), std::string("echo some/topic --count x"), std::string("echo no/such/topic --wait 0.5"),
         std::string("rate cell/sensor/wrench --bogus 1"), std::string("rate no/such/topic --wait 0.5"),
-        std::string("latency no/such/topic --wait 0.5"), std::string("topics --wait -1"),
-        std::string("record"), std::string("record x.sqlite --topics no/such/topic --wait 0.5"),
-        "record " + log_dir() + "/x.mcap --format parquet",
-        "play " + missing, std::string("play"), "play " + missing + " --rate 0", std::string("bogus-command")}) {
+        std::string("latency no/such/topic --wait 0.5"), std::string("topics --wait -1"), std::string("record"),
+        std::string("record x.sqlite --topics no/such/topic --wait 0.5"),
+        "record " + log_dir() + "/x.mcap --format parquet", "play " + missing, std::string("play"),
+        "play " + missing + " --rate 0", std::string("bogus-command")}) {
     const CtlResult r = cellctl(domain_, args);
     EXPECT_EQ(r.code, 2) << "cellctl " << args << ":\n" << r.out;
     EXPECT_NE(r.out.find("cellctl: "), std::string::npos) << "cellctl " << args << ":\n" << r.out;

@@ -29,15 +29,16 @@ namespace {
 /// The simulator's side: every 1 ms the arm is where its set-point is.
 class Ticks {
  public:
-  explicit Ticks(sim::BcapController& c) : thread_([this, &c] {
-      PeriodicTimer timer(1000000);
-      sim::Vec4 q = sim::Vec4(0.1, 0.2, 0.1, 0.3), qd;
-      while (!done_) {
-        sim::Vec4 set;
-        if (c.exchange(q, monotonic_ns(), set, qd)) q = set;
-        timer.wait();
-      }
-    }) {}
+  explicit Ticks(sim::BcapController& c)
+      : thread_([this, &c] {
+          PeriodicTimer timer(1000000);
+          sim::Vec4 q = sim::Vec4(0.1, 0.2, 0.1, 0.3), qd;
+          while (!done_) {
+            sim::Vec4 set;
+            if (c.exchange(q, monotonic_ns(), set, qd)) q = set;
+            timer.wait();
+          }
+        }) {}
   ~Ticks() {
     done_ = true;
     thread_.join();
@@ -109,12 +110,16 @@ TEST(BcapControllerEmulator, AClientBeforeTheFirstTickReadsTheArmWhereItIs) {
   config.port = 0;
   sim::BcapController controller(config, sim::Vec4(0.1, 0.2, 0.15, 0.3));
   Client client(controller.port());
-  ASSERT_EQ(client.call(bcap::kControllerConnect, {bcap::Variant::bstr(""), bcap::Variant::bstr("CaoProv.DENSO.RC8"),
-                                                   bcap::Variant::bstr("127.0.0.1"), bcap::Variant::bstr("")}).id,
+  ASSERT_EQ(client
+                .call(bcap::kControllerConnect, {bcap::Variant::bstr(""), bcap::Variant::bstr("CaoProv.DENSO.RC8"),
+                                                 bcap::Variant::bstr("127.0.0.1"), bcap::Variant::bstr("")})
+                .id,
             bcap::kOk);
-  ASSERT_EQ(client.call(bcap::kControllerGetRobot, {bcap::Variant::ui4(1), bcap::Variant::bstr("Arm"),
-                                                    bcap::Variant::bstr("")}).id,
-            bcap::kOk);
+  ASSERT_EQ(
+      client
+          .call(bcap::kControllerGetRobot, {bcap::Variant::ui4(1), bcap::Variant::bstr("Arm"), bcap::Variant::bstr("")})
+          .id,
+      bcap::kOk);
   const bcap::Packet joints = client.execute("CurJnt", bcap::Variant::empty());
   ASSERT_EQ(joints.args.at(0).reals.size(), 4u);
   EXPECT_NEAR(joints.args[0].reals[0], 0.1 * 180.0 / M_PI, 1e-9) << "J1 in degrees";
@@ -127,8 +132,10 @@ TEST(BcapControllerEmulator, AnswersAtItsCycleAndRefusesAJumpWithTheControllersC
   sim::BcapController controller(config, sim::Vec4(0.1, 0.2, 0.1, 0.3));
   Ticks ticks(controller);
   Client client(controller.port());
-  EXPECT_EQ(client.call(bcap::kControllerConnect, {bcap::Variant::bstr(""), bcap::Variant::bstr("CaoProv.DENSO.RC8"),
-                                                   bcap::Variant::bstr("127.0.0.1"), bcap::Variant::bstr("")}).id,
+  EXPECT_EQ(client
+                .call(bcap::kControllerConnect, {bcap::Variant::bstr(""), bcap::Variant::bstr("CaoProv.DENSO.RC8"),
+                                                 bcap::Variant::bstr("127.0.0.1"), bcap::Variant::bstr("")})
+                .id,
             bcap::kOk);
   const bcap::Packet robot = client.call(bcap::kControllerGetRobot,
                                          {bcap::Variant::ui4(1), bcap::Variant::bstr("Arm"), bcap::Variant::bstr("")});

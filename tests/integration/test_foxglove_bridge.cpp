@@ -44,7 +44,8 @@ class FoxgloveBridge : public test::CellTest {
  protected:
   /// Starts the bridge on a free port and returns the port it printed.
   int start_bridge(const std::vector<std::string>& extra) {
-    std::vector<std::string> argv = {CELL_CELLCTL, "--domain", std::to_string(procs_->domain()), "bridge", "--port", "0"};
+    std::vector<std::string> argv = {CELL_CELLCTL, "--domain", std::to_string(procs_->domain()),
+                                     "bridge",     "--port",   "0"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     bridge_log_ = test::test_log_dir() + "/bridge-" + std::to_string(++bridges_) + ".log";
     bridge_ = std::make_unique<cell::ChildProcess>("cellctl-bridge", argv, std::vector<std::string>{}, bridge_log_);
@@ -103,8 +104,9 @@ TEST_F(FoxgloveBridge, TheReferenceClientDecodesTheWrenchOfAPhase1TaskAsTheTaskC
   ASSERT_GE(csv_rows(client_csv).size(), 10u) << read_file(dir + "/client.log") << read_file(bridge_log_);
 
   const std::string cmd = "timeout -s KILL 120 " + std::string(CELL_CELLCTL) + " --domain " +
-                          std::to_string(procs_->domain()) + " task active-compliance seat_z=" + std::to_string(kSeatZ) +
-                          " --csv " + task_csv + " > " + dir + "/task.log 2>&1";
+                          std::to_string(procs_->domain()) +
+                          " task active-compliance seat_z=" + std::to_string(kSeatZ) + " --csv " + task_csv + " > " +
+                          dir + "/task.log 2>&1";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_file(dir + "/task.log");
   node->stop(SIGTERM);
@@ -148,9 +150,9 @@ TEST_F(FoxgloveBridge, AClientPublishesATaskOnlyWhenTheBridgeAllowsIt) {
                               R"({"name": "x", "value": 0.55}, {"name": "y", "value": 0.0},)"
                               R"({"name": "z", "value": 0.07}, {"name": "theta", "value": 0.0},)"
                               R"({"name": "speed", "value": 0.05}]})";
-  const std::vector<std::string> publish = {"--publish",     "cell/task/request", "--idl", CELL_IDL_FILE,
-                                            "--schema-name", "cell::msg::TaskRequest", "--message", request,
-                                            "--seconds",     "20"};
+  const std::vector<std::string> publish = {
+      "--publish", "cell/task/request", "--idl", CELL_IDL_FILE, "--schema-name", "cell::msg::TaskRequest", "--message",
+      request,     "--seconds",         "20"};
   {
     const int port = start_bridge({});
     ASSERT_GT(port, 0);
@@ -185,7 +187,8 @@ TEST_F(FoxgloveBridge, AStuckClientIsDroppedAndAnotherKeepsTheFullRate) {
                              dir + "/watcher.log");
   // the stuck client's queue grows past the kernel's socket buffers, then past the bound
   const auto until = std::chrono::steady_clock::now() + 75s;
-  while (read_file(bridge_log_).find("dropping client") == std::string::npos && std::chrono::steady_clock::now() < until)
+  while (read_file(bridge_log_).find("dropping client") == std::string::npos &&
+         std::chrono::steady_clock::now() < until)
     std::this_thread::sleep_for(100ms);
   ASSERT_NE(read_file(bridge_log_).find("dropping client"), std::string::npos)
       << "the stuck client was never dropped: " << read_file(bridge_log_) << read_file(dir + "/stuck.log");
@@ -197,7 +200,8 @@ TEST_F(FoxgloveBridge, AStuckClientIsDroppedAndAnotherKeepsTheFullRate) {
   ASSERT_GT(rows.size(), 2000u) << read_file(dir + "/watcher.log");
   const double first_seq = std::stod(rows.front()[0]), last_seq = std::stod(rows.back()[0]);
   const double seconds = (std::stod(rows.back()[1]) - std::stod(rows.front()[1])) * 1e-9;
-  EXPECT_GE(double(rows.size()), 0.98 * (last_seq - first_seq + 1)) << "the watcher lost samples while the stuck client was queued";
+  EXPECT_GE(double(rows.size()), 0.98 * (last_seq - first_seq + 1))
+      << "the watcher lost samples while the stuck client was queued";
   EXPECT_GT(double(rows.size()) / seconds, 900.0) << rows.size() << " samples in " << seconds << " s";
   bridge_->stop(SIGTERM);
   EXPECT_NE(read_file(bridge_log_).find("1 dropped as too slow"), std::string::npos) << read_file(bridge_log_);

@@ -175,7 +175,8 @@ TEST(LearningRecorder, RecordsOnlyMeasurementsNotStaleOrUntaredSamples) {
 }
 
 TEST_F(LearningProcesses, RefusesToLearnFromAFailedRun) {
-  const uint32_t move = client_->start_task("move", {{"x", kPinsX + 0.004}, {"y", 0.0}, {"z", kStartZ}, {"theta", 0.0}});
+  const uint32_t move =
+      client_->start_task("move", {{"x", kPinsX + 0.004}, {"y", 0.0}, {"z", kStartZ}, {"theta", 0.0}});
   ASSERT_EQ(client_->wait_task(move, 30s).state(), msg::TASK_SUCCEEDED);
   const uint32_t task = client_->start_task("guarded", {{"seat_z", kSeatZ}});
   ASSERT_EQ(client_->wait_task(task, 60s).state(), msg::TASK_FAILED);

@@ -36,7 +36,6 @@ using cell::test::kStop;
 
 namespace {
 
-
 /// The sensor's TCP calibration interface on 127.0.0.1: answers one READCALINFO.
 class FakeCalibration {
  public:
@@ -255,11 +254,11 @@ TEST(NetFtDriver, DropsMalformedFaultedAndLateRecordsAndCountsTheLostOnes) {
     ASSERT_TRUE(fake.wait_request(std::chrono::seconds(5)).has_value());
     fake.send_record(1, counts_of(1));
     const uint8_t junk[20] = {};
-    fake.send_raw(junk, sizeof junk);                     // not a record
-    fake.send_record(2, counts_of(2), 0x80000000u);       // the sensor reports a fault
+    fake.send_raw(junk, sizeof junk);                // not a record
+    fake.send_record(2, counts_of(2), 0x80000000u);  // the sensor reports a fault
     fake.send_record(3, counts_of(3));
-    fake.send_record(2, counts_of(2));                    // older than the newest
-    fake.send_record(5, counts_of(5));                    // 4 lost
+    fake.send_record(2, counts_of(2));  // older than the newest
+    fake.send_record(5, counts_of(5));  // 4 lost
   });
   netft::Sensor sensor(config_for(fake));
   device.join();
@@ -291,46 +290,90 @@ void bytes(FakeNetFt& f, std::size_t n) {
 
 TEST(NetFtDriver, EveryCaseOfTheRecordCorpusIsDroppedOrDeliveredAsTheProtocolSays) {
   const std::vector<RecordCase> corpus = {
-      {"truncated: empty, 1, 12 and 35 bytes", 10,
-       [](FakeNetFt& f) { for (std::size_t n : {0, 1, 12, 35}) bytes(f, n); f.send_record(11, counts_of(1)); },
-       {11}, 4, 0, 0},
-      {"oversized: 37, 64, 65 and 1472 bytes", 10,
-       [](FakeNetFt& f) { for (std::size_t n : {37, 64, 65, 1472}) bytes(f, n); f.send_record(11, counts_of(1)); },
-       {11}, 4, 0, 0},
-      {"wrong header: an RDT request (0x1234) where a record belongs", 10,
+      {"truncated: empty, 1, 12 and 35 bytes",
+       10,
+       [](FakeNetFt& f) {
+         for (std::size_t n : {0, 1, 12, 35}) bytes(f, n);
+         f.send_record(11, counts_of(1));
+       },
+       {11},
+       4,
+       0,
+       0},
+      {"oversized: 37, 64, 65 and 1472 bytes",
+       10,
+       [](FakeNetFt& f) {
+         for (std::size_t n : {37, 64, 65, 1472}) bytes(f, n);
+         f.send_record(11, counts_of(1));
+       },
+       {11},
+       4,
+       0,
+       0},
+      {"wrong header: an RDT request (0x1234) where a record belongs",
+       10,
        [](FakeNetFt& f) {
          f.send_raw(kStart.data(), kStart.size());
          f.send_record(11, counts_of(1));
        },
-       {11}, 1, 0, 0},
-      {"status faults: bits 0, 16 and 31, then healthy", 10,
+       {11},
+       1,
+       0,
+       0},
+      {"status faults: bits 0, 16 and 31, then healthy",
+       10,
        [](FakeNetFt& f) {
          f.send_record(11, counts_of(1), 0x1u);
          f.send_record(12, counts_of(1), 0x10000u);
          f.send_record(13, counts_of(1), 0x80000000u);
          f.send_record(14, counts_of(1));
        },
-       {14}, 0, 3, 0},
-      {"a status bit outside fault_status_mask streams on", 10,
+       {14},
+       0,
+       3,
+       0},
+      {"a status bit outside fault_status_mask streams on",
+       10,
        [](FakeNetFt& f) {
          f.send_record(11, counts_of(1), 0x1u);
          f.send_record(12, counts_of(1), 0x10000u);
        },
-       {11}, 0, 1, 0, 0xffff0000u},
-      {"a sequence jump: 999 records lost, counted, the stream goes on", 10,
-       [](FakeNetFt& f) { f.send_record(1010, counts_of(1)); f.send_record(1011, counts_of(1)); },
-       {1010, 1011}, 0, 0, 999},
-      {"the 32-bit sequence wraps: the next records, none lost", 0xfffffffeu,
-       [](FakeNetFt& f) { for (uint32_t q : {0xffffffffu, 0u, 1u}) f.send_record(q, counts_of(1)); },
-       {0xffffffffull, 0x100000000ull, 0x100000001ull}, 0, 0, 0},
-      {"duplicates and a record a little late are dropped", 10,
+       {11},
+       0,
+       1,
+       0,
+       0xffff0000u},
+      {"a sequence jump: 999 records lost, counted, the stream goes on",
+       10,
+       [](FakeNetFt& f) {
+         f.send_record(1010, counts_of(1));
+         f.send_record(1011, counts_of(1));
+       },
+       {1010, 1011},
+       0,
+       0,
+       999},
+      {"the 32-bit sequence wraps: the next records, none lost",
+       0xfffffffeu,
+       [](FakeNetFt& f) {
+         for (uint32_t q : {0xffffffffu, 0u, 1u}) f.send_record(q, counts_of(1));
+       },
+       {0xffffffffull, 0x100000000ull, 0x100000001ull},
+       0,
+       0,
+       0},
+      {"duplicates and a record a little late are dropped",
+       10,
        [](FakeNetFt& f) {
          f.send_record(12, counts_of(1));
          f.send_record(12, counts_of(1));
          f.send_record(11, counts_of(1));
          f.send_record(13, counts_of(1));
        },
-       {12, 13}, 2, 0, 1},
+       {12, 13},
+       2,
+       0,
+       1},
   };
   for (const RecordCase& c : corpus) {
     SCOPED_TRACE(c.name);
@@ -569,16 +612,16 @@ TEST(NetFtDriver, CellSensorPublishesTheTaredWrenchFromANetFt) {
     EXPECT_LT(std::hypot(w.force()[0], w.force()[1], w.force()[2]), 0.5) << "the bias is taken out";
     loaded = true;
     // 5 N along the sensor's x, the sensor turned 30 deg about z: (4.33, 2.5, 0) N in the robot frame
-    const bool settled = wait_for(
-        [](const msg::Wrench& s) { return s.flags() == 0 && std::abs(s.force()[0] - 4.330) < 0.05; },
-        std::chrono::seconds(5));
+    const bool settled =
+        wait_for([](const msg::Wrench& s) { return s.flags() == 0 && std::abs(s.force()[0] - 4.330) < 0.05; },
+                 std::chrono::seconds(5));
     EXPECT_TRUE(settled) << "last wrench (" << w.force()[0] << ", " << w.force()[1] << ", " << w.force()[2] << ")";
     EXPECT_NEAR(w.force()[1], 2.5, 0.05);
     EXPECT_NEAR(w.force()[2], 0.0, 0.05);
     // the sensor reports a fault in every record: no measurement, the stream is flagged stale
     faulted = true;
-    EXPECT_TRUE(wait_for([](const msg::Wrench& s) { return (s.flags() & msg::WRENCH_STALE) != 0; },
-                         std::chrono::seconds(5)))
+    EXPECT_TRUE(
+        wait_for([](const msg::Wrench& s) { return (s.flags() & msg::WRENCH_STALE) != 0; }, std::chrono::seconds(5)))
         << "faulted records did not make the wrench stream stale";
   }
   done = true;

@@ -122,7 +122,8 @@ TEST_F(Phase1Processes, KillingCellForceMidTaskStopsTheRobotWithinTheCommandTime
   if (last_applied == 0) last_applied = stopped->command_applied_ns();
   const double delay = double(stopped->header().stamp_ns() - last_applied) * 1e-9;
   // within the configured command timeout, plus two servo periods of margin
-  const double timeout = cell::ConfigNode::load_file(CELL_CONFIG_FILE).section("motion").number("command_timeout", 0, 1);
+  const double timeout =
+      cell::ConfigNode::load_file(CELL_CONFIG_FILE).section("motion").number("command_timeout", 0, 1);
   EXPECT_LE(delay, timeout + 0.002) << "stopped " << delay * 1e3 << " ms after the last command";
   // and it stays stopped: no motion after the stop
   const auto after = client_->collect_states(200ms);

@@ -66,12 +66,12 @@ std::string real_drivers_config(const std::string& base, const std::string& bcap
       if (line.rfind("base:", 0) != 0) out << line << "\n";
   }
   const bool udp = bcap_transport == "udp";
-  const uint16_t bcap = free_port(udp ? SOCK_DGRAM : SOCK_STREAM), netft = free_port(SOCK_DGRAM), calibration = free_port(SOCK_STREAM);
+  const uint16_t bcap = free_port(udp ? SOCK_DGRAM : SOCK_STREAM), netft = free_port(SOCK_DGRAM),
+                 calibration = free_port(SOCK_STREAM);
   const std::string path = dir + "/cell.yaml";
   std::ofstream(path) << "base: " << with_real << "\n"
                       << "sim:\n  bcap:\n    port: " << bcap << "\n    transport: " << bcap_transport
-                      << "\n  netft:\n    port: " << netft
-                      << "\n    calibration_port: " << calibration << "\n"
+                      << "\n  netft:\n    port: " << netft << "\n    calibration_port: " << calibration << "\n"
                       << "sensor:\n  netft:\n    port: " << netft << "\n    calibration_port: " << calibration << "\n"
                       << "motion:\n  bcap:\n    port: " << bcap << "\n    transport: " << bcap_transport << "\n";
   return path;

@@ -25,8 +25,10 @@ template <class W>
 bool wait_matched(W& endpoint, std::chrono::seconds timeout) {
   const auto until = std::chrono::steady_clock::now() + timeout;
   while (endpoint.matched() == 0)
-    if (std::chrono::steady_clock::now() > until) return false;
-    else std::this_thread::sleep_for(10ms);
+    if (std::chrono::steady_clock::now() > until)
+      return false;
+    else
+      std::this_thread::sleep_for(10ms);
   return true;
 }
 
@@ -139,8 +141,9 @@ TEST(RequestDelivery, CellctlSendsALearnRequestAgainUntilAnswered) {
   cell::dds::Writer<msg::LearnStatusPubSubType> statuses(participant, topics::kLearnStatus, qos::kStatusWriter);
   const std::string out = dir + "/cellctl.log";
   fs::remove(out);  // the child's output is appended
-  ChildProcess ctl("cellctl", {std::string(CELL_SERVICES_DIR) + "/cellctl", "--domain", std::to_string(domain), "learn", "42"},
-                   {}, out);
+  ChildProcess ctl("cellctl",
+                   {std::string(CELL_SERVICES_DIR) + "/cellctl", "--domain", std::to_string(domain), "learn", "42"}, {},
+                   out);
   int received = 0;
   uint64_t first_id = 0;
   msg::LearnRequest r;
@@ -175,7 +178,7 @@ class RealCellForce : public test::CellTest {
   void SetUp() override {
     ASSERT_NO_FATAL_FAILURE(test::CellTest::SetUp());
     raw_ = std::make_unique<cell::dds::Writer<msg::TaskRequestPubSubType>>(client_->participant(), topics::kTaskRequest,
-                                                                         qos::kRequestWriter);
+                                                                           qos::kRequestWriter);
   }
   void TearDown() override {
     raw_.reset();  // before the participant it writes through
@@ -204,8 +207,8 @@ TEST_F(RealCellForce, AnswersARepeatedStartWithoutRunningTheTaskTwice) {
         10s);
   };
 
-  msg::TaskRequest r = cell::dds::task_request(
-      4242, "move", {{"x", 0.55}, {"y", 0.0}, {"z", 0.068}, {"theta", 0.0}, {"speed", 0.02}});
+  msg::TaskRequest r =
+      cell::dds::task_request(4242, "move", {{"x", 0.55}, {"y", 0.0}, {"z", 0.068}, {"theta", 0.0}, {"speed", 0.02}});
   ASSERT_TRUE(raw.write(r));
   ASSERT_TRUE(status_of_4242([](msg::TaskState st) { return st == msg::TASK_RUNNING; })) << "task 4242 never ran";
   ASSERT_TRUE(raw.write(r));
@@ -243,8 +246,8 @@ TEST_F(RealCellForce, AnswersAQueryForAnEndedOrUnknownTaskAndNeverRunsAnOldStart
     s.state(msg::TASK_IDLE);
     return s;
   };
-  msg::TaskRequest first = cell::dds::task_request(
-      5001, "move", {{"x", 0.55}, {"y", 0.0}, {"z", 0.068}, {"theta", 0.0}, {"speed", 0.05}});
+  msg::TaskRequest first =
+      cell::dds::task_request(5001, "move", {{"x", 0.55}, {"y", 0.0}, {"z", 0.068}, {"theta", 0.0}, {"speed", 0.05}});
   ASSERT_TRUE(raw.write(first));
   const msg::TaskStatus end1 = client.wait_task(5001, 60s);
   ASSERT_TRUE(cell::dds::is_final(end1.state())) << end1.reason();

@@ -36,8 +36,8 @@ RunResult run_with(const std::string& service, const std::string& overrides) {
   const std::string path = name + ".yaml";
   std::ofstream(path) << "base: " << CELL_CONFIG_FILE << "\n" << overrides;
   const std::string out = name + ".out";
-  const std::string cmd = std::string(CELL_SERVICES_DIR) + "/" + service + " --config " + path + " --domain 231 > " +
-                          out + " 2>&1";
+  const std::string cmd =
+      std::string(CELL_SERVICES_DIR) + "/" + service + " --config " + path + " --domain 231 > " + out + " 2>&1";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(out)};
 }
@@ -71,7 +71,8 @@ TEST(ServiceConfig, MotionRejectsATimeoutShorterThanTwoPeriods) {
 }
 
 TEST(ServiceConfig, ForceRejectsAnUnknownStrategyParameter) {
-  const RunResult r = run_with("cell-force", "force:\n  strategies:\n    active-compliance:\n      gain_lateral: 0.002\n");
+  const RunResult r =
+      run_with("cell-force", "force:\n  strategies:\n    active-compliance:\n      gain_lateral: 0.002\n");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("force.strategies.active-compliance.gain_lateral"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("gain [0, 0.1] m/s/N"), std::string::npos) << "allowed names listed: " << r.output;

@@ -32,14 +32,15 @@ PeerRun cyclone_peer(int domain, const std::string& args) {
   const std::string dir = test::test_log_dir();
   fs::create_directories(dir);
   const std::string config = dir + "/cyclonedds.xml";
-  std::ofstream(config) << "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/>"
-                           "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
-                           "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>31</MaxAutoParticipantIndex>"
-                           "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery><Tracing><Verbosity>warning"
-                           "</Verbosity><OutputFile>"
-                        << dir << "/cyclonedds.log</OutputFile></Tracing></Domain></CycloneDDS>\n";
-  const std::string cmd = "CYCLONEDDS_URI=file://" + config + " " + CELL_CYCLONE_PEER + " " + std::to_string(domain) +
-                          " " + args + " 2>&1";
+  std::ofstream(config)
+      << "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/>"
+         "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
+         "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>31</MaxAutoParticipantIndex>"
+         "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery><Tracing><Verbosity>warning"
+         "</Verbosity><OutputFile>"
+      << dir << "/cyclonedds.log</OutputFile></Tracing></Domain></CycloneDDS>\n";
+  const std::string cmd =
+      "CYCLONEDDS_URI=file://" + config + " " + CELL_CYCLONE_PEER + " " + std::to_string(domain) + " " + args + " 2>&1";
   PeerRun r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;

@@ -137,9 +137,9 @@ class SecureCell : public ::testing::Test {
   /// new participant takes seconds on a loaded machine); returns its exit code, its output in `out`.
   int intrude(const Attack& a, std::string& out) {
     const std::string log = test::test_log_dir() + "/intruder-" + a.name + ".log";
-    std::vector<std::string> argv = {CELL_INTRUDER,   "--domain", std::to_string(procs_->domain()),
-                                     "--profiles",    a.profiles, "--topic",
-                                     a.topic,         "--seconds", "15"};
+    std::vector<std::string> argv = {CELL_INTRUDER, "--domain",  std::to_string(procs_->domain()),
+                                     "--profiles",  a.profiles,  "--topic",
+                                     a.topic,       "--seconds", "15"};
     if (!a.files.empty()) {
       argv.push_back("--files");
       argv.insert(argv.end(), a.files.begin(), a.files.end());
@@ -151,9 +151,9 @@ class SecureCell : public ::testing::Test {
   }
 
   std::vector<std::string> files_of(const std::string& dir, const std::string& identity) const {
-    return {dir + "/identity_ca.pem", dir + "/permissions_ca.pem", dir + "/governance.p7s",
-            dir + "/" + identity + "/cert.pem", dir + "/" + identity + "/key.pem",
-            dir + "/" + identity + "/permissions.p7s"};
+    return {dir + "/identity_ca.pem",          dir + "/permissions_ca.pem",
+            dir + "/governance.p7s",           dir + "/" + identity + "/cert.pem",
+            dir + "/" + identity + "/key.pem", dir + "/" + identity + "/permissions.p7s"};
   }
 
   std::unique_ptr<test::CellProcesses> procs_;
@@ -315,8 +315,8 @@ TEST_F(SecureServiceStart, StartsWithItsOwnGoodFiles) {
 }
 
 TEST_F(SecureServiceStart, RefusesAKeyReadableByOthers) {
-  fs::permissions(dir_ + "/cell-force/key.pem", fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read |
-                                                    fs::perms::others_read);
+  fs::permissions(dir_ + "/cell-force/key.pem",
+                  fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read | fs::perms::others_read);
   expect_refused("cell-force/key.pem", "readable by others");
 }
 

@@ -10,14 +10,14 @@
 namespace cell::sim::harness {
 
 // scene facts (deploy/scenes/phase1/scene.xml), base frame [m]
-constexpr double kPinsX = 0.55;        ///< the pins' axis
+constexpr double kPinsX = 0.55;  ///< the pins' axis
 constexpr double kPinsY = 0.0;
 constexpr double kHeadTopZ = 0.0531;   ///< top of the pins' heads
 constexpr double kSeatZ = 0.040;       ///< TCP (plug bottom) height when seated
 constexpr double kToolLength = 0.120;  ///< flange to TCP
 
-std::string scene_path();  ///< deploy/scenes/phase1/scene.xml
-ScaraGeometry geometry();  ///< default SCARA with kToolLength
+std::string scene_path();        ///< deploy/scenes/phase1/scene.xml
+ScaraGeometry geometry();        ///< default SCARA with kToolLength
 SimConfig default_sim_config();  ///< yawed, noisy, offset sensor; fixed seed
 
 /// Rotation about z by `yaw` [rad].

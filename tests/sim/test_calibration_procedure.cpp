@@ -91,10 +91,11 @@ double angle_to_normal(const Eigen::Vector2d& f) {
 
 void print(const ProcedureResult& r) {
   for (const ProbeRecord& p : r.probes)
-    std::printf("  pass %d point %2d  at (%.5f, %.5f) m  F wire (%+.3f, %+.3f) N  %+.3f deg to the true normal  "
-                "friction %.2f deg\n",
-                p.pass, p.point, p.position.x(), p.position.y(), p.force_wire.x(), p.force_wire.y(),
-                angle_to_normal(p.force_wire.head<2>()), p.friction_angle_deg);
+    std::printf(
+        "  pass %d point %2d  at (%.5f, %.5f) m  F wire (%+.3f, %+.3f) N  %+.3f deg to the true normal  "
+        "friction %.2f deg\n",
+        p.pass, p.point, p.position.x(), p.position.y(), p.force_wire.x(), p.force_wire.y(),
+        angle_to_normal(p.force_wire.head<2>()), p.friction_angle_deg);
   std::printf("%s", to_text(r.report).c_str());
 }
 
@@ -144,8 +145,7 @@ TEST(CalibrationProcedure, RecoversTheHiddenSensorYawFromTenContacts) {
   ASSERT_EQ(r.passes.size(), 2u);
   EXPECT_EQ(r.configured_yaw_deg, 0.0);
   std::printf("alpha %.4f deg, hidden %.4f deg: error %+.4f deg; J %.3g; angles mean %.4f std %.4f deg\n",
-              r.report.alpha_deg, hidden, r.report.alpha_deg - hidden, r.report.J, r.report.mean_deg,
-              r.report.std_deg);
+              r.report.alpha_deg, hidden, r.report.alpha_deg - hidden, r.report.J, r.report.mean_deg, r.report.std_deg);
   EXPECT_NEAR(r.report.alpha_deg, hidden, 0.5);
   // the ruler's line from the positions alone: its true normal within 0.05 deg
   EXPECT_NEAR(std::abs(angle_to_normal(r.report.normal)), 0.0, 0.05);
@@ -168,9 +168,10 @@ TEST(CalibrationProcedure, AfterCalibrationTheWrenchIsPerpendicularToTheRuler) {
     if (p.pass == 2) angles.push_back(angle_to_normal(p.force_wire.head<2>()));
   ASSERT_EQ(angles.size(), 10u);
   const AngleStats st = angle_stats(angles);
-  std::printf("calibrated cell (sensor_yaw_deg %.4f): robot-frame force to the ruler's true normal over %zu "
-              "contacts: mean %+.4f deg, std %.4f deg\n",
-              first.report.alpha_deg, angles.size(), st.mean, st.std);
+  std::printf(
+      "calibrated cell (sensor_yaw_deg %.4f): robot-frame force to the ruler's true normal over %zu "
+      "contacts: mean %+.4f deg, std %.4f deg\n",
+      first.report.alpha_deg, angles.size(), st.mean, st.std);
   EXPECT_LT(std::abs(st.mean), 0.3);
   EXPECT_LT(st.std, 0.5);
   // the procedure undoes the configured yaw: calibrating a calibrated cell finds the same α
@@ -253,8 +254,7 @@ TEST(CellCalibrateSimulate, BadInputIsRejectedAndNothingWritten) {
   TempDeploy misplaced;
   misplaced.replace("ruler_point: [0.545, 0.010]", "ruler_point: [0.485, 0.010]");
   EXPECT_EQ(run_cli("--simulate " + misplaced.config + " --write-config " + target.config, nullptr, target.dir), 2);
-  EXPECT_EQ(run_cli("--simulate " + config_path() + " --points 2 --write-config " + target.config, nullptr,
-                    target.dir),
+  EXPECT_EQ(run_cli("--simulate " + config_path() + " --points 2 --write-config " + target.config, nullptr, target.dir),
             2);
   EXPECT_EQ(run_cli("--simulate " + config_path() + " --seed -1", nullptr, target.dir), 2);
   EXPECT_EQ(run_cli("--simulate " + config_path() + " --contacts x.csv", nullptr, target.dir), 2);

@@ -69,8 +69,8 @@ TEST(SceneModel, MalformedXmlIsASimErrorWithMuJoCosMessage) {
 }
 
 TEST(CellSim, SceneWithoutTheArmIsASimErrorNamingTheJoint) {
-  const std::string path = write_temp("noarm.xml",
-      "<mujoco><worldbody><body name='table'><geom size='0.1'/></body></worldbody></mujoco>");
+  const std::string path =
+      write_temp("noarm.xml", "<mujoco><worldbody><body name='table'><geom size='0.1'/></body></worldbody></mujoco>");
   auto scene = std::make_shared<const SceneModel>(path);
   try {
     CellSim sim(scene, default_sim_config());
@@ -82,9 +82,10 @@ TEST(CellSim, SceneWithoutTheArmIsASimErrorNamingTheJoint) {
 
 TEST(MuJoCo, CountsTheBadStateWarningsCellSimChecksAfterEachTick) {
   // a free body with an absurd velocity: MuJoCo flags a bad qacc / qvel and resets
-  const std::string path = write_temp("unstable.xml",
-      "<mujoco><option timestep='0.001'/><worldbody><body><freejoint/><geom size='0.1'/>"
-      "</body></worldbody></mujoco>");
+  const std::string path =
+      write_temp("unstable.xml",
+                 "<mujoco><option timestep='0.001'/><worldbody><body><freejoint/><geom size='0.1'/>"
+                 "</body></worldbody></mujoco>");
   mjModel* m = mj_loadXML(path.c_str(), nullptr, nullptr, 0);
   ASSERT_NE(m, nullptr);
   mjData* d = mj_makeData(m);
@@ -107,8 +108,8 @@ TEST(CellSim, ReadingAtRestIsTheTableSubtreeWeightInTheSensorFrame) {
   const double weight = m->body_subtreemass[table] * 9.81;
   ASSERT_GT(weight, 30.0);  // a realistic, visible bias
   // MuJoCo: the world holds the table up, +z in the base frame; then the hidden yaw
-  const Vec3 expected = rot_z(c.sensor_yaw).transpose() * Vec3(0.0, 0.0, weight) +
-                        Vec3(c.offset[0], c.offset[1], c.offset[2]);
+  const Vec3 expected =
+      rot_z(c.sensor_yaw).transpose() * Vec3(0.0, 0.0, weight) + Vec3(c.offset[0], c.offset[1], c.offset[2]);
   Vec3 mean = Vec3::Zero();
   const int n = 200;
   for (int i = 0; i < n; ++i) {
@@ -167,8 +168,7 @@ TEST(CellSim, PressingDownGivesPositiveFzAfterTare) {
 TEST(CellSim, ForwardKinematicsMatchesTheTcpSite) {
   auto scene = load();
   const ScaraKinematics kin(geometry());
-  for (const Joints& q0 : {Joints(-0.7, 1.6, 0.2, 0.3), Joints(0.4, -1.0, 0.35, -2.0),
-                           Joints(1.2, 0.5, 0.05, 1.0)}) {
+  for (const Joints& q0 : {Joints(-0.7, 1.6, 0.2, 0.3), Joints(0.4, -1.0, 0.35, -2.0), Joints(1.2, 0.5, 0.05, 1.0)}) {
     SimConfig c = default_sim_config();
     c.initial_joints = q0;
     CellSim sim(scene, c);
@@ -178,8 +178,7 @@ TEST(CellSim, ForwardKinematicsMatchesTheTcpSite) {
     const Pose p = kin.forward(sim.joint_position());
     const Vec3 tcp = sim.body_position("plug");
     EXPECT_LT((p.head<3>() - tcp).norm(), 0.0005)
-        << "q " << sim.joint_position().transpose() << " fk " << p.head<3>().transpose()
-        << " tcp " << tcp.transpose();
+        << "q " << sim.joint_position().transpose() << " fk " << p.head<3>().transpose() << " tcp " << tcp.transpose();
     // the servo holds its set-point under gravity (Z weight compensated)
     EXPECT_LT((sim.joint_position() - q0).norm(), 1e-4);
   }
@@ -248,20 +247,19 @@ TEST(SimConfig, ReadsAndValidates) {
   const ConfigNode ok = ConfigNode::parse(
       "scene: phase1.xml\ntick_period: 0.001\ntimestep: 0.00025\nsensor_yaw_deg: 30\n"
       "force_noise: 0.1\ntorque_noise: 0.01\noffset: [1, 2, 3, 0.1, 0.2, 0.3]\nseed: 7\n"
-      "initial_joints: [0, 1, 0.2, 0]\n", "/scenes/sim.yaml");
+      "initial_joints: [0, 1, 0.2, 0]\n",
+      "/scenes/sim.yaml");
   const SimConfig c = sim_config_from_config(ok);
   EXPECT_EQ(c.scene_path, "/scenes/phase1.xml");
   EXPECT_NEAR(c.sensor_yaw, M_PI / 6.0, 1e-12);
   EXPECT_EQ(c.seed, 7u);
   EXPECT_DOUBLE_EQ(c.offset[5], 0.3);
   EXPECT_DOUBLE_EQ(c.initial_joints(1), 1.0);
-  EXPECT_THROW(sim_config_from_config(ConfigNode::parse(
-                   "scene: a.xml\ntick_period: 0.001\ntimestep: 0.0003\n", "s.yaml")),
-               ConfigError);
-  EXPECT_THROW(sim_config_from_config(ConfigNode::parse("scene: a.xml\nsed: 3\n", "s.yaml")),
-               ConfigError);
-  EXPECT_THROW(sim_config_from_config(ConfigNode::parse(
-                   "scene: a.xml\nforce_noise: -1\n", "s.yaml")), ConfigError);
+  EXPECT_THROW(
+      sim_config_from_config(ConfigNode::parse("scene: a.xml\ntick_period: 0.001\ntimestep: 0.0003\n", "s.yaml")),
+      ConfigError);
+  EXPECT_THROW(sim_config_from_config(ConfigNode::parse("scene: a.xml\nsed: 3\n", "s.yaml")), ConfigError);
+  EXPECT_THROW(sim_config_from_config(ConfigNode::parse("scene: a.xml\nforce_noise: -1\n", "s.yaml")), ConfigError);
 }
 
 TEST(SimConfig, ReadsTheDeployedCellSimConfiguration) {

@@ -111,15 +111,16 @@ TEST_P(ContactPrefilter, GivesTheSameRunAsMuJoCosOwnFilter) {
               GetParam().strategy, with.time, with.wall_time, without.wall_time);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    EachPhase, ContactPrefilter,
-    ::testing::Values(Case{"cell-sim.yaml", "active-compliance", Pose(0.552, 0.001, 0.065, 0.0)},
-                      Case{"cell-sim-phase2.yaml", "c-surface", std::nullopt},
-                      Case{"cell-sim-phase3.yaml", "active-compliance", Pose(0.551, 0.0, 0.08, 0.0)},
-                      Case{"cell-sim-phase4.yaml", "screw", Pose(0.548, 0.0, 0.067, 0.0)}),
-    [](const ::testing::TestParamInfo<Case>& param_info) {
-      const std::string config = param_info.param.config;
-      return config == "cell-sim.yaml" ? std::string("Phase1") : config.substr(9, 6).replace(0, 1, "P");
-    });
+INSTANTIATE_TEST_SUITE_P(EachPhase, ContactPrefilter,
+                         ::testing::Values(Case{"cell-sim.yaml", "active-compliance", Pose(0.552, 0.001, 0.065, 0.0)},
+                                           Case{"cell-sim-phase2.yaml", "c-surface", std::nullopt},
+                                           Case{"cell-sim-phase3.yaml", "active-compliance",
+                                                Pose(0.551, 0.0, 0.08, 0.0)},
+                                           Case{"cell-sim-phase4.yaml", "screw", Pose(0.548, 0.0, 0.067, 0.0)}),
+                         [](const ::testing::TestParamInfo<Case>& param_info) {
+                           const std::string config = param_info.param.config;
+                           return config == "cell-sim.yaml" ? std::string("Phase1")
+                                                            : config.substr(9, 6).replace(0, 1, "P");
+                         });
 
 }  // namespace

@@ -26,10 +26,11 @@ InProcessCell& shared_cell() {
 }
 
 void print(const TaskResult& r, double offset_mm) {
-  std::printf("%-18s %.1f mm: %-9s t = %6.2f s  peak |F| = (%5.1f %5.1f %5.1f) N  final z = %.4f m  "
-              "%.0fx real time\n  %s\n",
-              r.strategy.c_str(), offset_mm, to_string(r.state), r.time, r.peak_force(0), r.peak_force(1),
-              r.peak_force(2), r.final_pose(2), r.time / r.wall_time, r.reason.c_str());
+  std::printf(
+      "%-18s %.1f mm: %-9s t = %6.2f s  peak |F| = (%5.1f %5.1f %5.1f) N  final z = %.4f m  "
+      "%.0fx real time\n  %s\n",
+      r.strategy.c_str(), offset_mm, to_string(r.state), r.time, r.peak_force(0), r.peak_force(1), r.peak_force(2),
+      r.final_pose(2), r.time / r.wall_time, r.reason.c_str());
 }
 
 TaskResult insert_in(InProcessCell& c, const std::string& strategy, double offset_mm, uint64_t seed, Trace* trace) {

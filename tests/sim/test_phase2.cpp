@@ -19,7 +19,7 @@ using namespace cell::evaluation;
 namespace {
 
 // deploy/scenes/phase2/scene.xml (base frame)
-constexpr double kFrontX = 0.55;                 ///< the manifold's front face
+constexpr double kFrontX = 0.55;                    ///< the manifold's front face
 constexpr double kSensorX = 0.60, kSensorY = 0.05;  ///< F/T sensor origin (body 'table')
 constexpr uint64_t kSeed = 21;
 
@@ -34,9 +34,9 @@ struct Phase2Run {
   TaskResult result;
   Trace trace;
   Pose start;
-  double relaxed_force = 0.0;     ///< |F| 0.5 s after the end [N]
-  double drift_after = 0.0;       ///< [m] measured motion in the 0.5 s after the end
-  double tip_x = 0.0;             ///< [m] the filter's extremity at the end (ground truth)
+  double relaxed_force = 0.0;  ///< |F| 0.5 s after the end [N]
+  double drift_after = 0.0;    ///< [m] measured motion in the 0.5 s after the end
+  double tip_x = 0.0;          ///< [m] the filter's extremity at the end (ground truth)
 };
 
 Phase2Run run(const std::string& strategy, uint64_t seed = kSeed) {
@@ -51,11 +51,11 @@ Phase2Run run(const std::string& strategy, uint64_t seed = kSeed) {
   r.drift_after = (c.pose() - end).head<2>().norm();
   r.tip_x = c.sim().body_position("filter").x() + 0.10 * std::cos(c.pose()(3));  // ground truth
   const TaskResult& t = r.result;
-  std::printf("%-12s %-9s t = %6.2f s  peak |F| = (%5.1f %5.1f) N |Mz|sensor = %5.2f N*m  final (x, y, theta) = "
-              "(%.4f m, %.4f m, %+.3f rad)  |F| end %.1f N, 0.5 s later %.2f N  %.0fx real time\n  %s\n",
-              strategy.c_str(), to_string(t.state), t.time, t.peak_force(0), t.peak_force(1), t.peak_torque(2),
-              t.final_pose(0), t.final_pose(1), t.final_pose(3), t.final_force.norm(), r.relaxed_force,
-              t.time / t.wall_time, t.reason.c_str());
+  std::printf(
+      "%-12s %-9s t = %6.2f s  peak |F| = (%5.1f %5.1f) N |Mz|sensor = %5.2f N*m  final (x, y, theta) = "
+      "(%.4f m, %.4f m, %+.3f rad)  |F| end %.1f N, 0.5 s later %.2f N  %.0fx real time\n  %s\n",
+      strategy.c_str(), to_string(t.state), t.time, t.peak_force(0), t.peak_force(1), t.peak_torque(2), t.final_pose(0),
+      t.final_pose(1), t.final_pose(3), t.final_force.norm(), r.relaxed_force, t.time / t.wall_time, t.reason.c_str());
   return r;
 }
 
@@ -69,8 +69,8 @@ void write_csv(const Trace& trace, const std::string& path) {
   f << "t,x,y,theta,fx,fy,mz,mz_sensor,vx,vy,wz\n";
   for (std::size_t i = 0; i < trace.size(); i += 10) {  // 100 Hz is plenty for a plot
     const TraceRow& r = trace[i];
-    f << r.t << ',' << r.x << ',' << r.y << ',' << r.theta << ',' << r.fx << ',' << r.fy << ',' << mz_grasp(r)
-      << ',' << r.mz << ',' << r.vx << ',' << r.vy << ',' << r.wz << '\n';
+    f << r.t << ',' << r.x << ',' << r.y << ',' << r.theta << ',' << r.fx << ',' << r.fy << ',' << mz_grasp(r) << ','
+      << r.mz << ',' << r.vx << ',' << r.vy << ',' << r.wz << '\n';
   }
 }
 
@@ -110,11 +110,13 @@ TEST(Phase2, CSurfaceInsertsTheFilterTurningIt) {
     const double t = r.trace[i].t, v = r.trace[i].theta;
     st += t, sth += v, stt += t * t, stth += t * v, sthth += v * v;
   }
-  const double cov = stth / n - st * sth / (n * n), vt = stt / n - st * st / (n * n), vv = sthth / n - sth * sth / (n * n);
+  const double cov = stth / n - st * sth / (n * n), vt = stt / n - st * st / (n * n),
+               vv = sthth / n - sth * sth / (n * n);
   const double r2 = cov * cov / (vt * vv), slope = cov / vt;
-  std::printf("  theta: %+.3f rad at %.2f s (the initial negative turn of the paper's Figure 6) to %+.3f rad at %.2f s, "
-              "%.4f rad/s, linear fit R^2 = %.3f; trace %s/phase2_c-surface.csv\n",
-              r.trace[lo].theta, r.trace[lo].t, r.trace[hi].theta, r.trace[hi].t, slope, r2, CELL_TRACE_DIR);
+  std::printf(
+      "  theta: %+.3f rad at %.2f s (the initial negative turn of the paper's Figure 6) to %+.3f rad at %.2f s, "
+      "%.4f rad/s, linear fit R^2 = %.3f; trace %s/phase2_c-surface.csv\n",
+      r.trace[lo].theta, r.trace[lo].t, r.trace[hi].theta, r.trace[hi].t, slope, r2, CELL_TRACE_DIR);
   EXPECT_GT(r.trace[hi].theta - r.trace[lo].theta, 0.1);
   EXPECT_GT(r2, 0.95);
   // the robot stopped at the end, holding (the jaws rest on the face with the wrist's spring)

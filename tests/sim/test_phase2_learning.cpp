@@ -106,8 +106,8 @@ TEST(Phase2Learning, AReferenceLearntFromACSurfaceRunIsFollowedOpenLoopWithSmall
   // the same start, the reference in open loop, ending when the gripper meets the front
   cell.reset(kSeed + 1);
   Trace follow;
-  const TaskResult r = cell.run_task("follow", {{"mode", 0}, {"stop_force", 3.0}}, 120.0, &follow,
-                                     control::StrategyInputs{reference});
+  const TaskResult r =
+      cell.run_task("follow", {{"mode", 0}, {"stop_force", 3.0}}, 120.0, &follow, control::StrategyInputs{reference});
   write_trace(std::string(CELL_TEST_OUTPUT_DIR) + "/phase2_follow.csv", follow);
   ASSERT_TRUE(r.succeeded()) << r.reason;
   EXPECT_NE(r.reason.find("front"), std::string::npos) << r.reason;
@@ -117,9 +117,10 @@ TEST(Phase2Learning, AReferenceLearntFromACSurfaceRunIsFollowedOpenLoopWithSmall
   const Stats c = before_final_contact(first, 1.0, &contact_first);
   std::printf("learnt from a c-surface run of %.1f s: %zu control points\n", learnt_from.time,
               reference->control_points().size());
-  std::printf("open loop on the reference: %s after %.1f s; before the final contact (%.1f s): "
-              "mean Fx %.3f N, Fy %.3f N, std %.3f N, %.3f N (paper: 0.08, 0.31, 0.29, 0.37)\n",
-              r.reason.c_str(), r.time, follow[contact_follow - 1].t, s.mean_fx, s.mean_fy, s.std_fx, s.std_fy);
+  std::printf(
+      "open loop on the reference: %s after %.1f s; before the final contact (%.1f s): "
+      "mean Fx %.3f N, Fy %.3f N, std %.3f N, %.3f N (paper: 0.08, 0.31, 0.29, 0.37)\n",
+      r.reason.c_str(), r.time, follow[contact_follow - 1].t, s.mean_fx, s.mean_fy, s.std_fx, s.std_fy);
   std::printf("the c-surface run itself, same window: mean Fx %.3f N, Fy %.3f N, std %.3f N, %.3f N\n", c.mean_fx,
               c.mean_fy, c.std_fx, c.std_fy);
   // most of the run is before the final contact, and the forces there are within twice the
@@ -157,13 +158,12 @@ TEST(Phase2Learning, TenReferencesLearntFromRandomStartsStayOffTheWalls) {
     auto reference = std::make_shared<const learning::ReferenceTrajectory>(
         learning::learn_reference_trajectory(run_samples(first), params));
     cell.reset_pose(kSeed + 200 + k, start);
-    const TaskResult r = cell.run_task("follow", {{"mode", 0}, {"stop_force", 3.0}}, 120.0, &follow,
-                                       control::StrategyInputs{reference});
+    const TaskResult r =
+        cell.run_task("follow", {{"mode", 0}, {"stop_force", 3.0}}, 120.0, &follow, control::StrategyInputs{reference});
     ASSERT_TRUE(r.succeeded()) << r.reason;
     // at the front: pressed against it, or at the reference's end, where the part of the run
     // it was learnt from met it (its control points are where the part was)
-    EXPECT_TRUE(r.reason.find("front") != std::string::npos || r.reason.find("reference completed") == 0)
-        << r.reason;
+    EXPECT_TRUE(r.reason.find("front") != std::string::npos || r.reason.find("reference completed") == 0) << r.reason;
     EXPECT_NEAR(r.final_pose(0), learnt_from.final_pose(0), 0.003) << "not inserted as far as the run it learnt from";
     size_t contact = 0;
     runs.push_back(before_final_contact(follow, 1.0, &contact));
@@ -179,10 +179,11 @@ TEST(Phase2Learning, TenReferencesLearntFromRandomStartsStayOffTheWalls) {
   };
   const auto fx = mean_of(&Stats::mean_fx), fy = mean_of(&Stats::mean_fy);
   const auto sx = mean_of(&Stats::std_fx), sy = mean_of(&Stats::std_fy);
-  std::printf("10 learnt references followed open loop, before the final contact (mean over runs +- their "
-              "spread): mean Fx %.3f +- %.3f N, Fy %.3f +- %.3f N, std Fx %.3f +- %.3f N, Fy %.3f +- %.3f N "
-              "(paper: 0.08, 0.31, 0.29, 0.37)\n",
-              fx.first, fx.second, fy.first, fy.second, sx.first, sx.second, sy.first, sy.second);
+  std::printf(
+      "10 learnt references followed open loop, before the final contact (mean over runs +- their "
+      "spread): mean Fx %.3f +- %.3f N, Fy %.3f +- %.3f N, std Fx %.3f +- %.3f N, Fy %.3f +- %.3f N "
+      "(paper: 0.08, 0.31, 0.29, 0.37)\n",
+      fx.first, fx.second, fy.first, fy.second, sx.first, sx.second, sy.first, sy.second);
   EXPECT_LE(std::abs(fx.first), 2 * kPaperMeanFx);
   EXPECT_LE(std::abs(fy.first), 2 * kPaperMeanFy);
   EXPECT_LE(sx.first, 2 * kPaperStdFx);

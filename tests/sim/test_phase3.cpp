@@ -72,12 +72,13 @@ Phase3Run run(InProcessCell& c, const char* label, double dx_mm, double dy_mm, u
     if (row.t >= r.result.time - 1.0) r.end_peak_fz = std::max(r.end_peak_fz, row.fz);
   }
   const TaskResult& t = r.result;
-  std::printf("%-6s (%+.1f, %+.1f) mm: %-9s t = %5.2f s  peak |F| = (%5.1f %5.1f %5.1f) N  end peak Fz = %5.1f N  "
-              "first contact at z = %.4f m  final (x, y, z) = (%.4f, %.4f, %.4f) m  grasp pivot %+.2f deg, slide %+.2f deg  "
-              "%.0fx real time\n  %s\n",
-              label, dx_mm, dy_mm, to_string(t.state), t.time, t.peak_force(0), t.peak_force(1), t.peak_force(2),
-              r.end_peak_fz, r.first_contact_z, t.final_pose(0), t.final_pose(1), t.final_pose(2),
-              r.pivot * 180 / kPi, r.slide * 180 / kPi, t.time / t.wall_time, t.reason.c_str());
+  std::printf(
+      "%-6s (%+.1f, %+.1f) mm: %-9s t = %5.2f s  peak |F| = (%5.1f %5.1f %5.1f) N  end peak Fz = %5.1f N  "
+      "first contact at z = %.4f m  final (x, y, z) = (%.4f, %.4f, %.4f) m  grasp pivot %+.2f deg, slide %+.2f deg  "
+      "%.0fx real time\n  %s\n",
+      label, dx_mm, dy_mm, to_string(t.state), t.time, t.peak_force(0), t.peak_force(1), t.peak_force(2), r.end_peak_fz,
+      r.first_contact_z, t.final_pose(0), t.final_pose(1), t.final_pose(2), r.pivot * 180 / kPi, r.slide * 180 / kPi,
+      t.time / t.wall_time, t.reason.c_str());
   return r;
 }
 
@@ -90,7 +91,6 @@ void write_csv(const Trace& trace, const std::string& path) {
       << ',' << r.vy << ',' << r.vz << '\n';
   }
 }
-
 
 void expect_clean_success(const Phase3Run& r) {
   ASSERT_TRUE(r.result.succeeded()) << r.result.reason;
@@ -134,10 +134,11 @@ TEST(Phase3, DustInTheSlideJamsTheTiltedCylinderInTheBore) {
   write_csv(r.trace, std::string(CELL_TRACE_DIR) + "/phase3_dust_0mm.csv");
   // the length of the spigot's full diameter in the bore's straight part (its end's round aside)
   const double engaged = kBoreTopStraightZ - (r.result.final_pose(2) + kSpigotEdgeRound);
-  std::printf("  Fz through the slide: clean %.1f N, dusty %.1f N; dusty: tilt %.2f deg, slide %.2f deg, "
-              "%.1f mm of the full diameter in the bore: tilt x length = %.3f mm (diametral clearance %.2f mm)\n",
-              slide_fz(clean), slide_fz(r), r.pivot * 180 / kPi, r.slide * 180 / kPi, engaged * 1e3,
-              std::abs(r.pivot) * engaged * 1e3, kDiametralClearance * 1e3);
+  std::printf(
+      "  Fz through the slide: clean %.1f N, dusty %.1f N; dusty: tilt %.2f deg, slide %.2f deg, "
+      "%.1f mm of the full diameter in the bore: tilt x length = %.3f mm (diametral clearance %.2f mm)\n",
+      slide_fz(clean), slide_fz(r), r.pivot * 180 / kPi, r.slide * 180 / kPi, engaged * 1e3,
+      std::abs(r.pivot) * engaged * 1e3, kDiametralClearance * 1e3);
   // the paper: the dust made the vertical force needed much higher than in the normal task
   EXPECT_GT(slide_fz(r), 10.0 * std::max(1.0, slide_fz(clean)));
   // ... and, the gripper's z axis not being the slide's, a torque that bends the slide and

@@ -56,11 +56,12 @@ Phase4Run run(double dx_mm, double dy_mm, const control::NamedValues& params = {
   r.thread_angle = c.sim().joint_value("thread") - angle0;
   r.thread_depth = z0 - c.sim().joint_value("thread_z");
   const TaskResult& t = r.result;
-  std::printf("screw (%+.1f, %+.1f) mm: %-9s t = %5.2f s  peak |F| = (%5.2f %5.2f %5.2f) N |M| = (%.2f %.2f %.2f) N*m  "
-              "final theta = %+.1f deg  plug turned %+.1f deg, advanced %.3f mm  %.0fx real time\n  %s\n",
-              dx_mm, dy_mm, to_string(t.state), t.time, t.peak_force(0), t.peak_force(1), t.peak_force(2),
-              t.peak_torque(0), t.peak_torque(1), t.peak_torque(2), t.final_pose(3) * 180 / kPi,
-              r.thread_angle * 180 / kPi, r.thread_depth * 1e3, t.time / t.wall_time, t.reason.c_str());
+  std::printf(
+      "screw (%+.1f, %+.1f) mm: %-9s t = %5.2f s  peak |F| = (%5.2f %5.2f %5.2f) N |M| = (%.2f %.2f %.2f) N*m  "
+      "final theta = %+.1f deg  plug turned %+.1f deg, advanced %.3f mm  %.0fx real time\n  %s\n",
+      dx_mm, dy_mm, to_string(t.state), t.time, t.peak_force(0), t.peak_force(1), t.peak_force(2), t.peak_torque(0),
+      t.peak_torque(1), t.peak_torque(2), t.final_pose(3) * 180 / kPi, r.thread_angle * 180 / kPi, r.thread_depth * 1e3,
+      t.time / t.wall_time, t.reason.c_str());
   return r;
 }
 
@@ -69,8 +70,8 @@ void write_csv(const Trace& trace, const std::string& path) {
   f << "t,x,y,z,theta,fx,fy,fz,mz,vx,vy,vz,wz\n";
   for (std::size_t i = 0; i < trace.size(); i += 10) {
     const TraceRow& r = trace[i];
-    f << r.t << ',' << r.x << ',' << r.y << ',' << r.z << ',' << r.theta << ',' << r.fx << ',' << r.fy << ','
-      << r.fz << ',' << r.mz << ',' << r.vx << ',' << r.vy << ',' << r.vz << ',' << r.wz << '\n';
+    f << r.t << ',' << r.x << ',' << r.y << ',' << r.z << ',' << r.theta << ',' << r.fx << ',' << r.fy << ',' << r.fz
+      << ',' << r.mz << ',' << r.vx << ',' << r.vy << ',' << r.vz << ',' << r.wz << '\n';
   }
 }
 

@@ -65,12 +65,11 @@ std::vector<std::string> cell_configurations() {
   return names;
 }
 
-INSTANTIATE_TEST_SUITE_P(Configurations, EveryScene, ::testing::ValuesIn(cell_configurations()),
-                         [](const auto& info) {
-                           std::string n = info.param.substr(0, info.param.size() - 5);
-                           for (char& c : n)
-                             if (c == '-') c = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Configurations, EveryScene, ::testing::ValuesIn(cell_configurations()), [](const auto& info) {
+  std::string n = info.param.substr(0, info.param.size() - 5);
+  for (char& c : n)
+    if (c == '-') c = '_';
+  return n;
+});
 
 }  // namespace

@@ -79,10 +79,14 @@ int main(int argc, char** argv) {
   cell::dds::SecurityFiles files;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--domain" && i + 1 < argc) domain = std::atoi(argv[++i]);
-    else if (a == "--profiles" && i + 1 < argc) profiles = argv[++i];
-    else if (a == "--topic" && i + 1 < argc) topic = argv[++i];
-    else if (a == "--seconds" && i + 1 < argc) seconds = std::atof(argv[++i]);
+    if (a == "--domain" && i + 1 < argc)
+      domain = std::atoi(argv[++i]);
+    else if (a == "--profiles" && i + 1 < argc)
+      profiles = argv[++i];
+    else if (a == "--topic" && i + 1 < argc)
+      topic = argv[++i];
+    else if (a == "--seconds" && i + 1 < argc)
+      seconds = std::atof(argv[++i]);
     else if (a == "--files" && i + 6 < argc) {
       secure = true;
       files.identity = "intruder";
@@ -92,7 +96,8 @@ int main(int argc, char** argv) {
       files.certificate = argv[++i];
       files.private_key = argv[++i];
       files.permissions = argv[++i];
-    } else return usage("unknown argument '" + a + "'");
+    } else
+      return usage("unknown argument '" + a + "'");
   }
   if (domain < 0 || profiles.empty() || (topic != "task" && topic != "command") || !(seconds > 0))
     return usage("give --domain N, --profiles FILE, --topic task|command");
@@ -127,9 +132,9 @@ int main(int argc, char** argv) {
   } else {
     rc = attack<cell::msg::MotionCommandPubSubType>(p, cell::topics::kRobotCommand, seconds, [](auto& c, uint64_t seq) {
       c.header().seq(seq);
-      c.header().stamp_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                              std::chrono::system_clock::now().time_since_epoch())
-                              .count());
+      c.header().stamp_ns(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+              .count());
       c.kind(cell::msg::COMMAND_POSE);
       c.pose({0.55, 0.0, 0.12, 0.0});  // 2 cm above the start
       c.speed_limit({0.0, 0.0});

@@ -27,7 +27,6 @@
 #include "cell/dds/topics.hpp"
 #include "cellPubSubTypes.h"
 
-
 namespace cell::test {
 
 #ifdef CELL_TEST_LOG_DIR
@@ -121,7 +120,9 @@ inline int private_domain() {
 class CellProcesses {
  public:
   CellProcesses(std::string services_dir, std::string config, std::string log_dir)
-      : services_dir_(std::move(services_dir)), config_(std::move(config)), log_dir_(std::move(log_dir)),
+      : services_dir_(std::move(services_dir)),
+        config_(std::move(config)),
+        log_dir_(std::move(log_dir)),
         domain_(private_domain()) {
     std::filesystem::create_directories(log_dir_);
   }
@@ -140,8 +141,8 @@ class CellProcesses {
           if (e.compare(0, key.size(), key) == 0) e = a, replaced = true;
         if (!replaced) env.push_back(a);
       }
-    children_[name] = std::make_unique<ChildProcess>(name, std::vector<std::string>{services_dir_ + "/" + name}, env,
-                                                     log_of(name));
+    children_[name] =
+        std::make_unique<ChildProcess>(name, std::vector<std::string>{services_dir_ + "/" + name}, env, log_of(name));
   }
 
   /// "NAME=VALUE" added to the environment of `name` at its every start from now on (a

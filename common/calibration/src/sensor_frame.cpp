@@ -24,9 +24,7 @@ namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
 
-double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 Eigen::Vector2d rotate(double alpha, const Eigen::Vector2d& v) {
   const double c = std::cos(alpha), s = std::sin(alpha);
@@ -75,12 +73,9 @@ AngleStats angle_stats(const std::vector<double>& values) {
   return st;
 }
 
-SensorFrameReport fit_sensor_frame(const std::vector<Contact>& contacts,
-                                   const FitOptions& options) {
+SensorFrameReport fit_sensor_frame(const std::vector<Contact>& contacts, const FitOptions& options) {
   const std::size_t n = contacts.size();
-  if (n < 3)
-    throw CalibrationError("sensor-frame calibration needs at least 3 contacts, got " +
-                           std::to_string(n));
+  if (n < 3) throw CalibrationError("sensor-frame calibration needs at least 3 contacts, got " + std::to_string(n));
   if (!options.tool_side.allFinite())
     throw CalibrationError("sensor-frame calibration: the tool-side point is not finite");
   if (!(options.max_aspect > 0.0 && options.max_aspect <= 1.0))
@@ -90,12 +85,10 @@ SensorFrameReport fit_sensor_frame(const std::vector<Contact>& contacts,
   std::vector<Eigen::Vector2d> u(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Contact& c = contacts[i];
-    if (!c.position.allFinite())
-      throw CalibrationError(contact_name(i) + ": position is not finite");
+    if (!c.position.allFinite()) throw CalibrationError(contact_name(i) + ": position is not finite");
     if (!c.force.allFinite()) throw CalibrationError(contact_name(i) + ": force is not finite");
     const double f = c.force.norm();
-    if (!(f > 0.0) || !std::isfinite(f))
-      throw CalibrationError(contact_name(i) + ": force is zero (no contact)");
+    if (!(f > 0.0) || !std::isfinite(f)) throw CalibrationError(contact_name(i) + ": force is zero (no contact)");
     u[i] = c.force / f;
   }
 
@@ -112,8 +105,7 @@ SensorFrameReport fit_sensor_frame(const std::vector<Contact>& contacts,
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);  // eigenvalues ascending
   const double along = std::sqrt(std::max(0.0, eig.eigenvalues()(1)));
   if (!(along > 1e-9 * (1.0 + centroid.norm())))
-    throw CalibrationError("the " + std::to_string(n) +
-                           " contacts are all at the same point: no line to fit");
+    throw CalibrationError("the " + std::to_string(n) + " contacts are all at the same point: no line to fit");
   Eigen::Vector2d normal = eig.eigenvectors().col(0).normalized();
   // rms distance to the line from the residuals (the small eigenvalue's square root would
   // amplify its rounding error)
@@ -121,9 +113,8 @@ SensorFrameReport fit_sensor_frame(const std::vector<Contact>& contacts,
   for (const Contact& c : contacts) across += std::pow(normal.dot(c.position - centroid), 2);
   across = std::sqrt(across / double(n));
   if (across > options.max_aspect * along)
-    throw CalibrationError("the contacts do not lie along a line: rms " +
-                           number_text(across, 4) + " m across the best line, " +
-                           number_text(along, 4) + " m along it");
+    throw CalibrationError("the contacts do not lie along a line: rms " + number_text(across, 4) +
+                           " m across the best line, " + number_text(along, 4) + " m along it");
   SensorFrameReport r;
   r.n = n;
   r.line_point = centroid;
@@ -180,15 +171,12 @@ std::vector<Contact> read_contacts_csv(std::istream& in, const std::string& orig
     if (!header) {
       bool ok = fields.size() == 4;
       for (std::size_t k = 0; ok && k < 4; ++k) ok = trim(fields[k]) == kColumns[k];
-      if (!ok)
-        throw CalibrationError(where + "expected the header line 'x,y,fx,fy', got '" +
-                               trim(line) + "'");
+      if (!ok) throw CalibrationError(where + "expected the header line 'x,y,fx,fy', got '" + trim(line) + "'");
       header = true;
       continue;
     }
     if (fields.size() != 4)
-      throw CalibrationError(where + "expected 4 columns (x,y,fx,fy), got " +
-                             std::to_string(fields.size()));
+      throw CalibrationError(where + "expected 4 columns (x,y,fx,fy), got " + std::to_string(fields.size()));
     double v[4];
     for (std::size_t k = 0; k < 4; ++k) {
       const std::string text = trim(fields[k]);
@@ -196,14 +184,11 @@ std::vector<Contact> read_contacts_csv(std::istream& in, const std::string& orig
       errno = 0;
       v[k] = std::strtod(text.c_str(), &end);
       if (text.empty() || end != text.c_str() + text.size())
-        throw CalibrationError(where + "column " + kColumns[k] + ": '" + text +
-                               "' is not a number");
+        throw CalibrationError(where + "column " + kColumns[k] + ": '" + text + "' is not a number");
       if (!std::isfinite(v[k]) || errno == ERANGE)
-        throw CalibrationError(where + "column " + kColumns[k] + ": '" + text +
-                               "' is not a finite number");
+        throw CalibrationError(where + "column " + kColumns[k] + ": '" + text + "' is not a finite number");
     }
-    if (v[2] == 0.0 && v[3] == 0.0)
-      throw CalibrationError(where + "zero force (fx = fy = 0): not a contact");
+    if (v[2] == 0.0 && v[3] == 0.0) throw CalibrationError(where + "zero force (fx = fy = 0): not a contact");
     Contact c;
     c.position = Eigen::Vector2d(v[0], v[1]);
     c.force = Eigen::Vector2d(v[2], v[3]);
@@ -224,14 +209,11 @@ std::string to_json(const SensorFrameReport& r) {
   std::ostringstream o;
   o << std::setprecision(12);
   o << "{\"alpha_deg\": " << r.alpha_deg << ", \"J\": " << r.J << ", \"angles_deg\": [";
-  for (std::size_t i = 0; i < r.angles_deg.size(); ++i)
-    o << (i ? ", " : "") << r.angles_deg[i];
-  o << "], \"mean_deg\": " << r.mean_deg << ", \"std_deg\": " << r.std_deg
-    << ", \"alpha_rad\": " << r.alpha_rad << ", \"n\": " << r.n << ", \"normal\": ["
-    << r.normal.x() << ", " << r.normal.y() << "], \"line_point\": [" << r.line_point.x()
-    << ", " << r.line_point.y() << "], \"line_direction\": [" << r.line_direction.x() << ", "
-    << r.line_direction.y() << "], \"line_rms_m\": " << r.line_rms
-    << ", \"std_kind\": \"population\"}";
+  for (std::size_t i = 0; i < r.angles_deg.size(); ++i) o << (i ? ", " : "") << r.angles_deg[i];
+  o << "], \"mean_deg\": " << r.mean_deg << ", \"std_deg\": " << r.std_deg << ", \"alpha_rad\": " << r.alpha_rad
+    << ", \"n\": " << r.n << ", \"normal\": [" << r.normal.x() << ", " << r.normal.y() << "], \"line_point\": ["
+    << r.line_point.x() << ", " << r.line_point.y() << "], \"line_direction\": [" << r.line_direction.x() << ", "
+    << r.line_direction.y() << "], \"line_rms_m\": " << r.line_rms << ", \"std_kind\": \"population\"}";
   return o.str();
 }
 
@@ -239,16 +221,14 @@ std::string to_text(const SensorFrameReport& r) {
   std::ostringstream o;
   o << std::fixed;
   o << "sensor-frame calibration from " << r.n << " contacts\n";
-  o << "  alpha      " << std::setprecision(6) << r.alpha_deg << " deg  (" << std::setprecision(8)
-    << r.alpha_rad << " rad)\n";
+  o << "  alpha      " << std::setprecision(6) << r.alpha_deg << " deg  (" << std::setprecision(8) << r.alpha_rad
+    << " rad)\n";
   o << "  J          " << std::setprecision(6) << r.J << "\n";
-  o << "  ruler      through (" << r.line_point.x() << ", " << r.line_point.y()
-    << ") m, normal (" << r.normal.x() << ", " << r.normal.y() << "), rms "
-    << std::setprecision(6) << r.line_rms * 1000.0 << " mm off the line\n";
+  o << "  ruler      through (" << r.line_point.x() << ", " << r.line_point.y() << ") m, normal (" << r.normal.x()
+    << ", " << r.normal.y() << "), rms " << std::setprecision(6) << r.line_rms * 1000.0 << " mm off the line\n";
   o << "  point   angle between N and R(alpha)F [deg]\n";
   for (std::size_t i = 0; i < r.angles_deg.size(); ++i)
-    o << "  " << std::setw(5) << (i + 1) << "   " << std::setw(10) << std::setprecision(4)
-      << r.angles_deg[i] << "\n";
+    o << "  " << std::setw(5) << (i + 1) << "   " << std::setw(10) << std::setprecision(4) << r.angles_deg[i] << "\n";
   o << "  mean       " << std::setprecision(6) << r.mean_deg << " deg\n";
   o << "  std        " << r.std_deg << " deg (population)\n";
   return o.str();
@@ -270,8 +250,7 @@ std::string read_back(const std::string& out, double alpha_deg, const std::strin
 }
 }  // namespace
 
-std::string set_sensor_yaw_in_text(const std::string& text, double alpha_deg,
-                                   const std::string& origin) {
+std::string set_sensor_yaw_in_text(const std::string& text, double alpha_deg, const std::string& origin) {
   const std::string field = origin + ": sensor.sensor_yaw_deg: ";
   if (!std::isfinite(alpha_deg) || alpha_deg < -180.0 || alpha_deg > 180.0)
     throw ConfigError(field + "expected a number in [-180, 180], got " + number_text(alpha_deg));
@@ -284,9 +263,7 @@ std::string set_sensor_yaw_in_text(const std::string& text, double alpha_deg,
 
   // lines, each without its '\n' ('\r' of a CRLF file stays in the line and is kept)
   std::vector<std::string> lines = split(text, '\n');
-  auto body = [](const std::string& l) {
-    return (!l.empty() && l.back() == '\r') ? l.substr(0, l.size() - 1) : l;
-  };
+  auto body = [](const std::string& l) { return (!l.empty() && l.back() == '\r') ? l.substr(0, l.size() - 1) : l; };
   auto is_blank_or_comment = [](const std::string& l) {
     const auto b = l.find_first_not_of(" \t\r");
     return b == std::string::npos || l[b] == '#';
@@ -323,8 +300,10 @@ std::string set_sensor_yaw_in_text(const std::string& text, double alpha_deg,
     return read_back(joined(lines), alpha_deg, field);
   }
   if (sections.size() != 1)
-    throw ConfigError(origin + ": expected exactly one top-level 'sensor:' section (block "
-                      "mapping), found " + std::to_string(sections.size()));
+    throw ConfigError(origin +
+                      ": expected exactly one top-level 'sensor:' section (block "
+                      "mapping), found " +
+                      std::to_string(sections.size()));
 
   // the section's lines: up to the next line starting in column 0 (comments aside)
   std::size_t end = sections[0] + 1;
@@ -368,11 +347,9 @@ std::string set_sensor_yaw_in_text(const std::string& text, double alpha_deg,
       comment = k;
       break;
     }
-  const std::string value_part = l.substr(colon + 1, comment == std::string::npos
-                                                         ? std::string::npos
-                                                         : comment - colon - 1);
-  if (trim(value_part).empty())
-    throw ConfigError(field + "the key has no value on its line, not edited");
+  const std::string value_part =
+      l.substr(colon + 1, comment == std::string::npos ? std::string::npos : comment - colon - 1);
+  if (trim(value_part).empty()) throw ConfigError(field + "the key has no value on its line, not edited");
   const std::size_t value_start = l.find_first_not_of(" \t", colon + 1);
   std::string edited = l.substr(0, value_start) + value;
   if (comment != std::string::npos) {
@@ -403,8 +380,7 @@ void write_sensor_yaw(const std::string& config_path, double alpha_deg) {
   const std::string out = set_sensor_yaw_in_text(text, alpha_deg, config_path);
 
   struct stat st {};
-  if (::stat(target.c_str(), &st) != 0)
-    throw ConfigError(config_path + ": cannot stat: " + std::strerror(errno));
+  if (::stat(target.c_str(), &st) != 0) throw ConfigError(config_path + ": cannot stat: " + std::strerror(errno));
   try {
     write_file_atomically(target.string(), out, st.st_mode);
   } catch (const AtomicWriteError& e) {

@@ -39,26 +39,30 @@ StepResult ActiveComplianceStrategy::step(const Measurement& m) {
   const bool seated = std::isnan(seat_z_) || std::abs(m.pose(2) - seat_z_) <= seat_tolerance_;
   // two timers: regulated while seated (done) and regulated while not seated (jammed)
   const bool settling = in_band && seated, stalling = in_band && !seated;
-  if (!settling) settled_since_ = -1.0;
-  else if (settled_since_ < 0.0) settled_since_ = m.time;
-  if (!stalling) stalled_since_ = -1.0;
-  else if (stalled_since_ < 0.0) stalled_since_ = m.time;
+  if (!settling)
+    settled_since_ = -1.0;
+  else if (settled_since_ < 0.0)
+    settled_since_ = m.time;
+  if (!stalling)
+    stalled_since_ = -1.0;
+  else if (stalled_since_ < 0.0)
+    stalled_since_ = m.time;
   const double settled = settled_since_ < 0.0 ? 0.0 : m.time - settled_since_;
   const double held = stalled_since_ < 0.0 ? 0.0 : m.time - stalled_since_;
   char buf[200];
   if (settling && settled >= settle_time_) {
     r.outcome = Outcome::succeeded;
     r.command = Command::stop();
-    std::snprintf(buf, sizeof buf, "assembled: Fz = %.1f N at z = %.2f mm, |Fxy| = %.2f N", m.force(2),
-                  m.pose(2) * 1e3, m.force.head<2>().norm());
+    std::snprintf(buf, sizeof buf, "assembled: Fz = %.1f N at z = %.2f mm, |Fxy| = %.2f N", m.force(2), m.pose(2) * 1e3,
+                  m.force.head<2>().norm());
     r.reason = buf;
     return r;
   }
   if (stalling && held >= stall_time_) {
     r.outcome = Outcome::failed;
     r.command = Command::stop();
-    std::snprintf(buf, sizeof buf, "jammed: Fz = %.1f N held %.1f s at z = %.2f mm, %.2f mm from the seat",
-                  m.force(2), held, m.pose(2) * 1e3, (m.pose(2) - seat_z_) * 1e3);
+    std::snprintf(buf, sizeof buf, "jammed: Fz = %.1f N held %.1f s at z = %.2f mm, %.2f mm from the seat", m.force(2),
+                  held, m.pose(2) * 1e3, (m.pose(2) - seat_z_) * 1e3);
     r.reason = buf;
     return r;
   }

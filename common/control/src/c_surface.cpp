@@ -42,8 +42,7 @@ StepResult end(Outcome o, std::string& reason) {
 /// A 0/1 parameter. @throw ParameterError
 bool flag(const Parameters& p, const char* name, const char* context) {
   const double v = p.get(name);
-  if (v != 0.0 && v != 1.0)
-    throw ParameterError(std::string(context) + ": parameter '" + name + "' must be 0 or 1");
+  if (v != 0.0 && v != 1.0) throw ParameterError(std::string(context) + ": parameter '" + name + "' must be 0 or 1");
   return v == 1.0;
 }
 
@@ -108,8 +107,7 @@ void CSurfaceLaw::reset() {
 
 void CSurfaceLaw::zero_output() {
   for (CPart* v : {&out_.velocity, &out_.normal, &out_.tangent, &out_.normal_velocity}) v->setZero(nx_);
-  for (CPart* v : {&out_.angular_velocity, &out_.angular_normal, &out_.angular_tangent,
-                   &out_.angular_normal_velocity})
+  for (CPart* v : {&out_.angular_velocity, &out_.angular_normal, &out_.angular_tangent, &out_.angular_normal_velocity})
     v->setZero(nw_);
   out_.tangential_speed = out_.angular_tangential_speed = 0.0;
   out_.force_error = out_.torque_error = 0.0;
@@ -235,8 +233,8 @@ const CSurfaceOutput& CSurfaceLaw::step(const CPart& force, const CPart& torque,
 // =======================================================================================
 // Shared by the Phase 2 strategies
 
-Eigen::Vector3d torque_about(const Eigen::Vector3d& grasp, const Eigen::Vector3d& sensor,
-                             const Eigen::Vector3d& force, const Eigen::Vector3d& torque_at_sensor) {
+Eigen::Vector3d torque_about(const Eigen::Vector3d& grasp, const Eigen::Vector3d& sensor, const Eigen::Vector3d& force,
+                             const Eigen::Vector3d& torque_at_sensor) {
   return torque_at_sensor - (grasp - sensor).cross(force);
 }
 
@@ -318,8 +316,8 @@ Outcome InsertionMonitor::update(const Measurement& m, std::string& reason) {
   const double stalled = m.time - progress_time_;
   const double f = m.force.norm();
   if (!(f <= max_force_)) {
-    std::snprintf(buf, sizeof buf, "pushing against an obstacle: |F| = %.1f N > max_force %.1f N after %.1f mm",
-                  f, max_force_, best_ * 1e3);
+    std::snprintf(buf, sizeof buf, "pushing against an obstacle: |F| = %.1f N > max_force %.1f N after %.1f mm", f,
+                  max_force_, best_ * 1e3);
     reason = buf;
     return Outcome::failed;
   }
@@ -337,10 +335,9 @@ Outcome InsertionMonitor::update(const Measurement& m, std::string& reason) {
     } else {
       hold_since_ = -1.0;
     }
-    if (hold_since_ >= 0.0 && m.time - hold_since_ >= settle_time_ && stalled >= settle_time_ &&
-        best_ >= min_travel_) {
-      std::snprintf(buf, sizeof buf, "reached the front: %.1f N against the goal direction after %.1f mm",
-                    opposing_, best_ * 1e3);
+    if (hold_since_ >= 0.0 && m.time - hold_since_ >= settle_time_ && stalled >= settle_time_ && best_ >= min_travel_) {
+      std::snprintf(buf, sizeof buf, "reached the front: %.1f N against the goal direction after %.1f mm", opposing_,
+                    best_ * 1e3);
       reason = buf;
       return Outcome::succeeded;
     }
@@ -504,8 +501,8 @@ const ParameterSpecs& HybridFixedStrategy::specs() {
 namespace {
 
 GoalVelocity hybrid_goal(const Parameters& p, const char* context) {
-  return goal_velocity(Eigen::Vector3d(p.get("dir_x"), p.get("dir_y"), 0.0), p.get("dir_theta"),
-                       p.get("angle_scale"), p.get("speed"), p.get("angular_speed"), context);
+  return goal_velocity(Eigen::Vector3d(p.get("dir_x"), p.get("dir_y"), 0.0), p.get("dir_theta"), p.get("angle_scale"),
+                       p.get("speed"), p.get("angular_speed"), context);
 }
 
 }  // namespace
@@ -573,8 +570,8 @@ StepResult HybridToolStrategy::step(const Measurement& m) {
   const Eigen::Vector3d M = torque_about(m.pose.head<3>(), sensor_, m.force, m.torque);
   const double frame = m.pose(3) + axis_angle_;
   const Eigen::Vector2d along(std::cos(frame), std::sin(frame));
-  return {Outcome::running, Command::velocity(law_.velocity(frame, m.force.head<2>(), M(2), law_.speed * along, 0.0)),
-          {}};
+  return {
+      Outcome::running, Command::velocity(law_.velocity(frame, m.force.head<2>(), M(2), law_.speed * along, 0.0)), {}};
 }
 
 bool CSurfaceStrategy::estimate(ControlEstimate& out) const {

@@ -59,8 +59,10 @@ StepResult FollowStrategy::step(const Measurement& m) {
     return r;
   }
   const bool at_end = t >= ref_->t_end() && (m.pose.head<3>() - end.head<3>()).norm() <= tolerance_;
-  if (!at_end) settled_since_ = -1.0;
-  else if (settled_since_ < 0.0) settled_since_ = m.time;
+  if (!at_end)
+    settled_since_ = -1.0;
+  else if (settled_since_ < 0.0)
+    settled_since_ = m.time;
   if (at_end && m.time - settled_since_ >= settle_time_) {
     r.outcome = Outcome::succeeded;
     r.command = Command::stop();

@@ -51,8 +51,8 @@ StepResult GuardedStrategy::step(const Measurement& m) {
   if (travelled > max_travel_) {
     r.outcome = Outcome::failed;
     r.command = Command::stop();
-    std::snprintf(buf, sizeof buf, "travelled %.1f mm without reaching %.1f N (max_travel %.1f mm)",
-                  travelled * 1e3, law_.force, max_travel_ * 1e3);
+    std::snprintf(buf, sizeof buf, "travelled %.1f mm without reaching %.1f N (max_travel %.1f mm)", travelled * 1e3,
+                  law_.force, max_travel_ * 1e3);
     r.reason = buf;
     return r;
   }

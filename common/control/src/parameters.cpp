@@ -16,7 +16,8 @@ void apply(const ParameterSpecs& specs, const NamedValues& values, const std::st
            std::map<std::string, double>& out) {
   for (const auto& [name, value] : values) {
     const ParameterSpec* spec = find_parameter(specs, name);
-    if (!spec) throw ParameterError(context + ": unknown parameter '" + name + "'; allowed: " + allowed_parameters(specs));
+    if (!spec)
+      throw ParameterError(context + ": unknown parameter '" + name + "'; allowed: " + allowed_parameters(specs));
     if (!std::isfinite(value))
       throw ParameterError(context + ": parameter '" + name + "' is not finite; allowed: " + range_of(*spec));
     if (value < spec->lo || value > spec->hi) {
@@ -45,8 +46,8 @@ std::string allowed_parameters(const ParameterSpecs& specs) {
   return allowed;
 }
 
-Parameters Parameters::resolve(const ParameterSpecs& specs, const NamedValues& defaults,
-                               const NamedValues& request, const std::string& context) {
+Parameters Parameters::resolve(const ParameterSpecs& specs, const NamedValues& defaults, const NamedValues& request,
+                               const std::string& context) {
   Parameters p;
   for (const auto& s : specs) p.values_[s.name] = s.fallback;
   apply(specs, defaults, context + " configuration", p.values_);
@@ -64,7 +65,8 @@ void Parameters::check(const ParameterSpecs& specs, const NamedValues& values, c
 
 double Parameters::get(const std::string& name) const {
   const auto it = values_.find(name);
-  if (it == values_.end()) throw std::logic_error("a strategy reads parameter '" + name + "', which it does not declare");
+  if (it == values_.end())
+    throw std::logic_error("a strategy reads parameter '" + name + "', which it does not declare");
   return it->second;
 }
 

@@ -66,8 +66,10 @@ const ScrewOutput& ScrewLaw::step(const Eigen::Vector3d& force, double time) {
     out_.twist(2) = clamp_abs(p_.gain_z * (force(2) - p_.force_z), p_.max_speed_z);
   }
   if (in_band) out_.cases |= kScrewAxialInBand;
-  if (!in_band) in_band_since_ = -1.0;
-  else if (in_band_since_ < 0.0) in_band_since_ = time;
+  if (!in_band)
+    in_band_since_ = -1.0;
+  else if (in_band_since_ < 0.0)
+    in_band_since_ = time;
   const bool settled = in_band && time - in_band_since_ >= p_.band_time;
   // theta: screw only with the lateral forces small and the axial force near its target
   if (lateral_small && settled && contact_) {
@@ -163,8 +165,8 @@ StepResult ScrewStrategy::end(Outcome o, const Measurement& m, const char* why) 
   r.outcome = o;
   r.command = Command::stop();
   char buf[320];
-  std::snprintf(buf, sizeof buf, "%s: screwed %.1f deg (%.3f turns), depth %.3f mm, Fz = %.2f N, |Fxy| = %.2f N",
-                why, screwed_angle_ * 180.0 / kPi, screwed_angle_ / (2.0 * kPi), depth_ * 1e3, m.force(2),
+  std::snprintf(buf, sizeof buf, "%s: screwed %.1f deg (%.3f turns), depth %.3f mm, Fz = %.2f N, |Fxy| = %.2f N", why,
+                screwed_angle_ * 180.0 / kPi, screwed_angle_ / (2.0 * kPi), depth_ * 1e3, m.force(2),
                 m.force.head<2>().norm());
   r.reason = buf;
   return r;
@@ -194,7 +196,7 @@ StepResult ScrewStrategy::step(const Measurement& m) {
   // end-of-task rules, in order: goals, the rotation range, a stall, no contact
   const bool goal_given = !std::isnan(depth_goal_) || !std::isnan(turns_goal_);
   if (screwing_ && ((!std::isnan(depth_goal_) && depth_ >= depth_goal_) ||
-                       (!std::isnan(turns_goal_) && screwed_angle_ >= turns_goal_ * 2.0 * kPi)))
+                    (!std::isnan(turns_goal_) && screwed_angle_ >= turns_goal_ * 2.0 * kPi)))
     return end(Outcome::succeeded, m, "screwing goal reached");
   const double turned = dir * (m.pose(3) - theta0_);
   if (turned >= rotation_limit_) {

@@ -27,16 +27,15 @@ const std::vector<StrategyInfo>& strategy_registry() {
        &make<GuardedStrategy>},
       {"active-compliance", "active compliance with a fixed compliance frame (paper 2.3.2)",
        &ActiveComplianceStrategy::specs, &make<ActiveComplianceStrategy>},
-      {"c-surface", "the C-surface law, equations 1-8 (paper 2.4)", &CSurfaceStrategy::specs,
-       &make<CSurfaceStrategy>},
+      {"c-surface", "the C-surface law, equations 1-8 (paper 2.4)", &CSurfaceStrategy::specs, &make<CSurfaceStrategy>},
       {"hybrid-fixed", "hybrid force/position control in a fixed compliance frame (compared with in 2.4)",
        &HybridFixedStrategy::specs, &make<HybridFixedStrategy>},
       {"hybrid-tool", "hybrid force/position control in the tool frame (compared with in 2.4)",
        &HybridToolStrategy::specs, &make<HybridToolStrategy>},
       {"follow", "follows the learnt reference trajectory, open loop or guided (paper 2.4, Figure 9)",
        &FollowStrategy::specs, &make_follow},
-      {"screw", "screwing the plug: axial force, C-surface laterally, rotation (paper Phase 4)",
-       &ScrewStrategy::specs, &make<ScrewStrategy>},
+      {"screw", "screwing the plug: axial force, C-surface laterally, rotation (paper Phase 4)", &ScrewStrategy::specs,
+       &make<ScrewStrategy>},
   };
   return registry;
 }

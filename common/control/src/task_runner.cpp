@@ -13,12 +13,18 @@ std::string flags_text(const WrenchSample& w) {
 
 const char* to_string(TaskState s) {
   switch (s) {
-    case TaskState::idle: return "idle";
-    case TaskState::running: return "running";
-    case TaskState::succeeded: return "succeeded";
-    case TaskState::failed: return "failed";
-    case TaskState::aborted: return "aborted";
-    case TaskState::rejected: return "rejected";
+    case TaskState::idle:
+      return "idle";
+    case TaskState::running:
+      return "running";
+    case TaskState::succeeded:
+      return "succeeded";
+    case TaskState::failed:
+      return "failed";
+    case TaskState::aborted:
+      return "aborted";
+    case TaskState::rejected:
+      return "rejected";
   }
   return "?";
 }
@@ -105,8 +111,10 @@ void TaskRunner::on_request(const TaskRequest& r, int64_t now) {
                    "); the robot is not moving it";
         return answer(s, now);
       }
-    case TaskAction::unknown: return reject(r, "unknown action (allowed: TASK_START, TASK_ABORT, TASK_QUERY)", now);
-    case TaskAction::start: return start(r, now);
+    case TaskAction::unknown:
+      return reject(r, "unknown action (allowed: TASK_START, TASK_ABORT, TASK_QUERY)", now);
+    case TaskAction::start:
+      return start(r, now);
   }
 }
 
@@ -176,8 +184,10 @@ void TaskRunner::control_step(int64_t now) {
   const bool has_estimate = supervisor_->strategy().estimate(status_.estimate);
   if (!has_estimate) status_.estimate = ControlEstimate{};
   out_.cycle(ControlCycle{measurement_, r.command, command_seq_, has_estimate, status_.estimate, compute_ns});
-  if (r.outcome == Outcome::succeeded) finish(TaskState::succeeded, r.reason);
-  else if (r.outcome == Outcome::failed) finish(TaskState::failed, r.reason);
+  if (r.outcome == Outcome::succeeded)
+    finish(TaskState::succeeded, r.reason);
+  else if (r.outcome == Outcome::failed)
+    finish(TaskState::failed, r.reason);
 }
 
 // Between measurements the robot must not move blind, but a short gap (a late wake-up
@@ -188,12 +198,12 @@ void TaskRunner::hold_or_fail(int64_t now) {
   if (robot_faulted()) return finish(TaskState::failed, "robot stopped: " + state_.fault_reason);
   if (!wrench_fresh(now)) {
     const long age_ms = long((now - wrench_rx_ns_) / 1000000);
-    return finish(TaskState::failed,
-                  "no fresh wrench from cell-sensor for " + std::to_string(age_ms) + " ms (deadline " +
-                      std::to_string(long(config_.wrench_timeout * 1e3)) + " ms; " +
-                      (incoming_.flagged() ? "samples flagged " + flags_text(incoming_)
-                                           : "no sample after seq " + std::to_string(wrench_.seq)) +
-                      "); robot stopped");
+    return finish(TaskState::failed, "no fresh wrench from cell-sensor for " + std::to_string(age_ms) +
+                                         " ms (deadline " + std::to_string(long(config_.wrench_timeout * 1e3)) +
+                                         " ms; " +
+                                         (incoming_.flagged() ? "samples flagged " + flags_text(incoming_)
+                                                              : "no sample after seq " + std::to_string(wrench_.seq)) +
+                                         "); robot stopped");
   }
   if (now - command_ns_ > kHoldAfterNs) send(Command::velocity(Eigen::Vector4d::Zero()), now);
 }
@@ -215,8 +225,8 @@ void TaskRunner::finish(TaskState state, const std::string& reason) {
   publish_status(now_ns_);
   ended_.push_front(status_);
   if (ended_.size() > kEndedKept) ended_.pop_back();
-  out_.event(TaskRunnerOutput::Event::ended, "task " + std::to_string(status_.task_id) + " " + to_string(state) +
-                                                 ": " + reason);
+  out_.event(TaskRunnerOutput::Event::ended,
+             "task " + std::to_string(status_.task_id) + " " + to_string(state) + ": " + reason);
   supervisor_.reset();
 }
 

@@ -112,8 +112,7 @@ void CommandLine::fail(const std::string& message) const {
   throw UsageError((flag_.empty() ? arg() : flag_) + ": " + message);
 }
 
-int parse_command_line(const std::string& program, const std::string& usage,
-                       const std::function<void()>& parse) {
+int parse_command_line(const std::string& program, const std::string& usage, const std::function<void()>& parse) {
   try {
     parse();
     return -1;

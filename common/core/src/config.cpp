@@ -73,7 +73,10 @@ void check_keys(const YAML::Node& n, const std::string& origin, const std::strin
     const YAML::Node& key = it->first;
     if (!key.IsScalar())
       throw ConfigError(origin + line_of(key.Mark()) + ": " + (field.empty() ? "(top level)" : field) +
-                        ": a key must be a name, got a " + (key.IsSequence() ? "list" : key.IsMap() ? "mapping" : "null"));
+                        ": a key must be a name, got a " +
+                        (key.IsSequence() ? "list"
+                         : key.IsMap()    ? "mapping"
+                                          : "null"));
     const std::string name = key.Scalar();
     const std::string path = field.empty() ? name : field + "." + name;
     const auto [first, inserted] = seen.emplace(name, key.Mark());
@@ -92,14 +95,17 @@ YAML::Node parse_map(const std::string& text, const std::string& origin) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {
-    throw ConfigError(origin + line_of(e.mark) + ": nested deeper than yaml-cpp's limit of 500 levels; a cell "
+    throw ConfigError(origin + line_of(e.mark) +
+                      ": nested deeper than yaml-cpp's limit of 500 levels; a cell "
                       "configuration is a few levels deep");
   } catch (const YAML::Exception& e) {
     throw ConfigError(origin + line_of(e.mark) + ": invalid YAML: " + e.msg);
   }
   if (!root.IsMap())
     throw ConfigError(origin + ": expected a mapping of the cell's sections at the top level, got " +
-                      (root.IsNull() ? "an empty document" : root.IsSequence() ? "a list" : "'" + root.Scalar() + "'"));
+                      (root.IsNull()       ? "an empty document"
+                       : root.IsSequence() ? "a list"
+                                           : "'" + root.Scalar() + "'"));
   check_keys(root, origin, "");
   return root;
 }
@@ -205,8 +211,8 @@ ConfigNode ConfigNode::parse(const std::string& text, const std::string& origin)
   return ConfigNode(parse_map(text, origin), std::make_shared<std::string>(origin), "");
 }
 
-const std::vector<std::string> kCellSections = {"sim", "sensor", "robot", "motion", "force", "task", "learn",
-                                                 "calibration"};
+const std::vector<std::string> kCellSections = {"sim",   "sensor", "robot", "motion",
+                                                "force", "task",   "learn", "calibration"};
 
 ConfigNode load_cell_config(const std::string& path) {
   ConfigNode root = ConfigNode::load_file(path);
@@ -243,9 +249,7 @@ YAML::Node ConfigNode::child(const std::string& key) const {
   return node_[key];
 }
 
-bool ConfigNode::has(const std::string& key) const {
-  return node_[key].IsDefined() && !node_[key].IsNull();
-}
+bool ConfigNode::has(const std::string& key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
 
 ConfigNode ConfigNode::section(const std::string& key) const {
   YAML::Node n = child(key);
@@ -355,8 +359,7 @@ std::string ConfigNode::text_or(const std::string& key, const std::string& fallb
   return text(key, allowed);
 }
 
-std::vector<double> ConfigNode::number_list(const std::string& key, std::size_t size, double lo,
-                                            double hi) const {
+std::vector<double> ConfigNode::number_list(const std::string& key, std::size_t size, double lo, double hi) const {
   YAML::Node n = child(key);
   std::string allowed = "a list of " + std::to_string(size) + " numbers in " + range_text(lo, hi);
   if (!n.IsDefined() || n.IsNull()) fail(key, "missing; expected " + allowed);

@@ -39,9 +39,7 @@ void install_stop_handlers() {
 bool stop_requested() { return g_stop.load(std::memory_order_relaxed); }
 void request_stop() { g_stop.store(true); }
 
-void notify_ready(const std::string& status) {
-  sd_notify(0, ("READY=1\nSTATUS=" + status).c_str());
-}
+void notify_ready(const std::string& status) { sd_notify(0, ("READY=1\nSTATUS=" + status).c_str()); }
 
 void notify_status(const std::string& status) { sd_notify(0, ("STATUS=" + status).c_str()); }
 

@@ -70,14 +70,17 @@ std::string Progress::format_duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) seconds = 0;
   const long s = std::lround(seconds);
   char buf[64];
-  if (s < 60) std::snprintf(buf, sizeof buf, "%ld s", s);
-  else if (s < 3600) std::snprintf(buf, sizeof buf, "%ld min %02ld s", s / 60, s % 60);
-  else std::snprintf(buf, sizeof buf, "%ld h %02ld min", s / 3600, (s % 3600) / 60);
+  if (s < 60)
+    std::snprintf(buf, sizeof buf, "%ld s", s);
+  else if (s < 3600)
+    std::snprintf(buf, sizeof buf, "%ld min %02ld s", s / 60, s % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld h %02ld min", s / 3600, (s % 3600) / 60);
   return buf;
 }
 
-std::string Progress::format(const std::string& what, const std::string& unit, std::size_t done,
-                             std::size_t total, double elapsed) {
+std::string Progress::format(const std::string& what, const std::string& unit, std::size_t done, std::size_t total,
+                             double elapsed) {
   std::string line = what + ": " + std::to_string(done);
   if (total > 0) line += "/" + std::to_string(total);
   line += " " + unit + ", " + format_duration(elapsed) + " elapsed";

@@ -8,9 +8,12 @@ struct FaultBit {
   uint32_t motion_bit;
 };
 constexpr FaultBit kFaultBits[] = {
-    {msg::FAULT_COMMAND_TIMEOUT, motion::kFaultCommandTimeout}, {msg::FAULT_INVALID_COMMAND, motion::kFaultInvalidCommand},
-    {msg::FAULT_WORKSPACE, motion::kFaultWorkspace},           {msg::FAULT_JOINT_LIMIT, motion::kFaultJointLimit},
-    {msg::FAULT_DRIVER_STALE, motion::kFaultDriverStale},      {msg::FAULT_STOP_REQUESTED, motion::kFaultStopRequested},
+    {msg::FAULT_COMMAND_TIMEOUT, motion::kFaultCommandTimeout},
+    {msg::FAULT_INVALID_COMMAND, motion::kFaultInvalidCommand},
+    {msg::FAULT_WORKSPACE, motion::kFaultWorkspace},
+    {msg::FAULT_JOINT_LIMIT, motion::kFaultJointLimit},
+    {msg::FAULT_DRIVER_STALE, motion::kFaultDriverStale},
+    {msg::FAULT_STOP_REQUESTED, motion::kFaultStopRequested},
 };
 }  // namespace
 
@@ -36,22 +39,32 @@ void from_msg(const msg::Wrench& m, control::WrenchSample& out) {
 
 msg::MotionMode to_msg(motion::Mode m) {
   switch (m) {
-    case motion::Mode::hold: return msg::MODE_HOLD;
-    case motion::Mode::twist: return msg::MODE_TWIST;
-    case motion::Mode::pose: return msg::MODE_POSE;
-    case motion::Mode::stopped: return msg::MODE_STOPPED;
-    case motion::Mode::fault: return msg::MODE_FAULT;
+    case motion::Mode::hold:
+      return msg::MODE_HOLD;
+    case motion::Mode::twist:
+      return msg::MODE_TWIST;
+    case motion::Mode::pose:
+      return msg::MODE_POSE;
+    case motion::Mode::stopped:
+      return msg::MODE_STOPPED;
+    case motion::Mode::fault:
+      return msg::MODE_FAULT;
   }
   return msg::MODE_FAULT;
 }
 
 motion::Mode from_msg(msg::MotionMode m) {
   switch (m) {
-    case msg::MODE_HOLD: return motion::Mode::hold;
-    case msg::MODE_TWIST: return motion::Mode::twist;
-    case msg::MODE_POSE: return motion::Mode::pose;
-    case msg::MODE_STOPPED: return motion::Mode::stopped;
-    case msg::MODE_FAULT: return motion::Mode::fault;
+    case msg::MODE_HOLD:
+      return motion::Mode::hold;
+    case msg::MODE_TWIST:
+      return motion::Mode::twist;
+    case msg::MODE_POSE:
+      return motion::Mode::pose;
+    case msg::MODE_STOPPED:
+      return motion::Mode::stopped;
+    case msg::MODE_FAULT:
+      return motion::Mode::fault;
   }
   return motion::Mode::fault;  // a mode this build does not know: the arm is not to be trusted
 }
@@ -127,24 +140,36 @@ control::TaskRequest from_msg(const msg::TaskRequest& m) {
 
 msg::TaskState to_msg(control::TaskState s) {
   switch (s) {
-    case control::TaskState::idle: return msg::TASK_IDLE;
-    case control::TaskState::running: return msg::TASK_RUNNING;
-    case control::TaskState::succeeded: return msg::TASK_SUCCEEDED;
-    case control::TaskState::failed: return msg::TASK_FAILED;
-    case control::TaskState::aborted: return msg::TASK_ABORTED;
-    case control::TaskState::rejected: return msg::TASK_REJECTED;
+    case control::TaskState::idle:
+      return msg::TASK_IDLE;
+    case control::TaskState::running:
+      return msg::TASK_RUNNING;
+    case control::TaskState::succeeded:
+      return msg::TASK_SUCCEEDED;
+    case control::TaskState::failed:
+      return msg::TASK_FAILED;
+    case control::TaskState::aborted:
+      return msg::TASK_ABORTED;
+    case control::TaskState::rejected:
+      return msg::TASK_REJECTED;
   }
   return msg::TASK_FAILED;
 }
 
 control::TaskState from_msg(msg::TaskState s) {
   switch (s) {
-    case msg::TASK_IDLE: return control::TaskState::idle;
-    case msg::TASK_RUNNING: return control::TaskState::running;
-    case msg::TASK_SUCCEEDED: return control::TaskState::succeeded;
-    case msg::TASK_FAILED: return control::TaskState::failed;
-    case msg::TASK_ABORTED: return control::TaskState::aborted;
-    case msg::TASK_REJECTED: return control::TaskState::rejected;
+    case msg::TASK_IDLE:
+      return control::TaskState::idle;
+    case msg::TASK_RUNNING:
+      return control::TaskState::running;
+    case msg::TASK_SUCCEEDED:
+      return control::TaskState::succeeded;
+    case msg::TASK_FAILED:
+      return control::TaskState::failed;
+    case msg::TASK_ABORTED:
+      return control::TaskState::aborted;
+    case msg::TASK_REJECTED:
+      return control::TaskState::rejected;
   }
   return control::TaskState::failed;
 }

@@ -32,11 +32,9 @@ struct Needed {
 };
 // Every profile a service asks for by name (participant.cpp, topics.hpp's qos names).
 const Needed kNeeded[] = {
-    {"participant", kParticipantProfile},     {"data_writer", qos::kStreamWriter},
-    {"data_reader", qos::kStreamReader},      {"data_writer", qos::kCommandWriter},
-    {"data_reader", qos::kCommandReader},     {"data_writer", qos::kRequestWriter},
-    {"data_reader", qos::kRequestReader},     {"data_writer", qos::kStatusWriter},
-    {"data_reader", qos::kStatusReader},
+    {"participant", kParticipantProfile}, {"data_writer", qos::kStreamWriter},  {"data_reader", qos::kStreamReader},
+    {"data_writer", qos::kCommandWriter}, {"data_reader", qos::kCommandReader}, {"data_writer", qos::kRequestWriter},
+    {"data_reader", qos::kRequestReader}, {"data_writer", qos::kStatusWriter},  {"data_reader", qos::kStatusReader},
 };
 
 [[noreturn]] void fail(const std::string& origin, int line, const std::string& message) {
@@ -87,12 +85,14 @@ void check_local_address(const std::string& origin, const tinyxml2::XMLElement* 
   if (address.empty() || any_or_multicast(address)) return;
   const std::string canonical = canonical_address(address);
   if (canonical.empty())
-    fail(origin, e->GetLineNum(), what + ": '" + address + "' is not a numeric IPv4 or IPv6 address" +
-                                      (address.rfind("CELL_", 0) == 0 ? " (a placeholder of the template left unedited)" : "") +
-                                      "; this host's addresses: " + joined(host.addresses));
+    fail(origin, e->GetLineNum(),
+         what + ": '" + address + "' is not a numeric IPv4 or IPv6 address" +
+             (address.rfind("CELL_", 0) == 0 ? " (a placeholder of the template left unedited)" : "") +
+             "; this host's addresses: " + joined(host.addresses));
   if (std::find(host.addresses.begin(), host.addresses.end(), canonical) == host.addresses.end())
-    fail(origin, e->GetLineNum(), what + ": " + address + " is not an address of this host (" +
-                                      joined(host.addresses) + "): Fast DDS would bind nothing and hear nothing");
+    fail(origin, e->GetLineNum(),
+         what + ": " + address + " is not an address of this host (" + joined(host.addresses) +
+             "): Fast DDS would bind nothing and hear nothing");
 }
 
 // The participant's own unicast locators: everything under <rtps> but the remote ones
@@ -122,8 +122,10 @@ HostInterfaces host_interfaces() {
     if (!i->ifa_addr) continue;
     char buf[INET6_ADDRSTRLEN] = {};
     const void* a = nullptr;
-    if (i->ifa_addr->sa_family == AF_INET) a = &reinterpret_cast<const sockaddr_in*>(i->ifa_addr)->sin_addr;
-    else if (i->ifa_addr->sa_family == AF_INET6) a = &reinterpret_cast<const sockaddr_in6*>(i->ifa_addr)->sin6_addr;
+    if (i->ifa_addr->sa_family == AF_INET)
+      a = &reinterpret_cast<const sockaddr_in*>(i->ifa_addr)->sin_addr;
+    else if (i->ifa_addr->sa_family == AF_INET6)
+      a = &reinterpret_cast<const sockaddr_in6*>(i->ifa_addr)->sin6_addr;
     if (a && inet_ntop(i->ifa_addr->sa_family, a, buf, sizeof buf)) out.addresses.push_back(buf);
   }
   freeifaddrs(list);
@@ -133,8 +135,9 @@ HostInterfaces host_interfaces() {
 void check_profiles_text(const std::string& xml, const std::string& origin, const HostInterfaces& host) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
-    fail(origin, doc.ErrorLineNum(), std::string("malformed XML (") + doc.ErrorName() +
-                                         "); expected Fast DDS XML profiles, <dds><profiles>...</profiles></dds>");
+    fail(origin, doc.ErrorLineNum(),
+         std::string("malformed XML (") + doc.ErrorName() +
+             "); expected Fast DDS XML profiles, <dds><profiles>...</profiles></dds>");
   const tinyxml2::XMLElement* root = doc.RootElement();
   if (!root) fail(origin, 0, "no XML element; expected <dds><profiles>...</profiles></dds>");
   // Fast DDS takes <dds> holding <profiles>, or <profiles> alone
@@ -159,7 +162,8 @@ void check_profiles_text(const std::string& xml, const std::string& origin, cons
     if (!found) {
       std::string all;
       for (const auto& n : kNeeded) all += (all.empty() ? "" : ", ") + std::string(n.kind) + " '" + n.name + "'";
-      fail(origin, 0, "no " + std::string(need.kind) + " profile '" + need.name + "'; the cell's services need: " + all);
+      fail(origin, 0,
+           "no " + std::string(need.kind) + " profile '" + need.name + "'; the cell's services need: " + all);
     }
     if (std::strcmp(need.name, kParticipantProfile) == 0) participant = found;
   }
@@ -191,14 +195,16 @@ void check_profiles_text(const std::string& xml, const std::string& origin, cons
           } else if (is_named(a, "interface")) {
             const std::string n = text_of(a);
             if (std::find(host.names.begin(), host.names.end(), n) == host.names.end())
-              fail(origin, a->GetLineNum(), what + ": no interface '" + n + "' on this host (" + joined(host.names) + ")");
+              fail(origin, a->GetLineNum(),
+                   what + ": no interface '" + n + "' on this host (" + joined(host.names) + ")");
           }
         }
       }
   for (const auto& u : used)
     if (std::find(declared.begin(), declared.end(), u) == declared.end())
-      fail(origin, 0, "participant '" + std::string(kParticipantProfile) + "' uses transport '" + u +
-                          "', which no <transport_descriptor> declares (declared: " + joined(declared) + ")");
+      fail(origin, 0,
+           "participant '" + std::string(kParticipantProfile) + "' uses transport '" + u +
+               "', which no <transport_descriptor> declares (declared: " + joined(declared) + ")");
 }
 
 namespace {

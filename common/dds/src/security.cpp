@@ -142,8 +142,7 @@ std::string read_signed(const std::string& file, X509_STORE* permissions_ca, X50
       if (!same_key(s, permissions_ca_cert)) {
         const std::string by = subject_of(s);
         sk_X509_free(signers);
-        fail(file, "signed by '" + by + "'" +
-                       (same_key(s, identity_ca_cert) ? ", the identity CA," : "") +
+        fail(file, "signed by '" + by + "'" + (same_key(s, identity_ca_cert) ? ", the identity CA," : "") +
                        " not by the permissions CA '" + subject_of(permissions_ca_cert) + "'");
       }
     }
@@ -152,8 +151,8 @@ std::string read_signed(const std::string& file, X509_STORE* permissions_ca, X50
   ERR_clear_error();
   BioPtr out(BIO_new(BIO_s_mem()));
   if (PKCS7_verify(p7.get(), nullptr, permissions_ca, content.get(), out.get(), PKCS7_TEXT) != 1)
-    fail(file, "its signature does not verify: altered after signing, or not signed by the permissions CA" +
-                   openssl_error());
+    fail(file,
+         "its signature does not verify: altered after signing, or not signed by the permissions CA" + openssl_error());
   char* data = nullptr;
   const long n = BIO_get_mem_data(out.get(), &data);
   return std::string(data, static_cast<size_t>(n));
@@ -177,8 +176,8 @@ std::vector<std::string> elements(const std::string& xml, const std::string& tag
 }
 
 std::string xml_unescape(std::string s) {
-  const std::pair<const char*, const char*> entities[] = {{"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""},
-                                                         {"&apos;", "'"}, {"&amp;", "&"}};
+  const std::pair<const char*, const char*> entities[] = {
+      {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&apos;", "'"}, {"&amp;", "&"}};
   for (const auto& [from, to] : entities) {
     for (size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + 1)) s.replace(p, std::strlen(from), to);
   }
@@ -232,8 +231,8 @@ std::string certificate_subject(const std::string& pem_path) { return subject_of
 
 void validate_security(const SecurityFiles& f) {
   ERR_clear_error();
-  for (const auto* file : {&f.identity_ca, &f.permissions_ca, &f.governance, &f.certificate, &f.private_key,
-                           &f.permissions})
+  for (const auto* file :
+       {&f.identity_ca, &f.permissions_ca, &f.governance, &f.certificate, &f.private_key, &f.permissions})
     require_readable(*file);
 
   struct stat st {};
@@ -241,12 +240,12 @@ void validate_security(const SecurityFiles& f) {
   if (st.st_mode & 077) {
     char mode[8];
     std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
-    fail(f.private_key, std::string("the private key is readable by others than its owner (mode ") + mode +
-                            "): chmod 600 it");
+    fail(f.private_key,
+         std::string("the private key is readable by others than its owner (mode ") + mode + "): chmod 600 it");
   }
   if (st.st_uid != geteuid())
-    fail(f.private_key, "the private key belongs to uid " + std::to_string(st.st_uid) + ", not to this service's user (uid " +
-                            std::to_string(geteuid()) + "): chown it");
+    fail(f.private_key, "the private key belongs to uid " + std::to_string(st.st_uid) +
+                            ", not to this service's user (uid " + std::to_string(geteuid()) + "): chown it");
 
   X509Ptr identity_ca, permissions_ca;
   bool identity_crls = false, permissions_crls = false;
@@ -276,7 +275,8 @@ void validate_security(const SecurityFiles& f) {
       fail(f.private_key, "not the key of the certificate " + f.certificate);
   }
 
-  const std::string governance = read_signed(f.governance, permissions_store.get(), permissions_ca.get(), identity_ca.get());
+  const std::string governance =
+      read_signed(f.governance, permissions_store.get(), permissions_ca.get(), identity_ca.get());
   if (elements(governance, "domain_rule").empty()) fail(f.governance, "holds no domain_rule");
 
   const std::string permissions =
@@ -292,10 +292,12 @@ void validate_security(const SecurityFiles& f) {
     if (before.empty() || after.empty() || !parse_utc(before.front(), from) || !parse_utc(after.front(), to))
       fail(f.permissions, "the grant of '" + subject + "' has no readable validity (not_before, not_after)");
     const std::time_t now = std::time(nullptr);
-    if (now < from) fail(f.permissions, "the grant of '" + subject + "' is not valid before " + before.front() + " UTC");
+    if (now < from)
+      fail(f.permissions, "the grant of '" + subject + "' is not valid before " + before.front() + " UTC");
     if (now > to) fail(f.permissions, "the grant of '" + subject + "' expired on " + after.front() + " UTC");
   }
-  if (!granted) fail(f.permissions, "grants nothing to this certificate's subject '" + subject + "' (" + f.certificate + ")");
+  if (!granted)
+    fail(f.permissions, "grants nothing to this certificate's subject '" + subject + "' (" + f.certificate + ")");
 }
 
 void apply_security(const SecurityFiles& f, eprosima::fastdds::dds::DomainParticipantQos& qos) {

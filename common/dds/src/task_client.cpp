@@ -8,12 +8,18 @@ namespace cell::dds {
 
 const char* to_string(msg::TaskState s) {
   switch (s) {
-    case msg::TASK_IDLE: return "idle";
-    case msg::TASK_RUNNING: return "running";
-    case msg::TASK_SUCCEEDED: return "succeeded";
-    case msg::TASK_FAILED: return "failed";
-    case msg::TASK_ABORTED: return "aborted";
-    case msg::TASK_REJECTED: return "rejected";
+    case msg::TASK_IDLE:
+      return "idle";
+    case msg::TASK_RUNNING:
+      return "running";
+    case msg::TASK_SUCCEEDED:
+      return "succeeded";
+    case msg::TASK_FAILED:
+      return "failed";
+    case msg::TASK_ABORTED:
+      return "aborted";
+    case msg::TASK_REJECTED:
+      return "rejected";
   }
   return "?";
 }

@@ -43,8 +43,10 @@ Config config_from_config(const ConfigNode& motion_section, const ScaraGeometry&
   c.address = s.text("address");
   in_addr parsed{};
   if (inet_pton(AF_INET, c.address.c_str(), &parsed) != 1)
-    s.fail("address", "expected the controller's IPv4 address, such as 192.168.0.1 (a name would need a lookup at "
-                      "start-up), got '" + c.address + "'");
+    s.fail("address",
+           "expected the controller's IPv4 address, such as 192.168.0.1 (a name would need a lookup at "
+           "start-up), got '" +
+               c.address + "'");
   c.port = static_cast<uint16_t>(s.integer_or("port", kDefaultPort, 1, 65535));
   c.transport = s.text_or("transport", "tcp", {"tcp", "udp"}) == "udp" ? Transport::udp : Transport::tcp;
   c.udp_retries = static_cast<int>(s.integer_or("udp_retries", 3, 1, 7));
@@ -77,8 +79,7 @@ Joints limit_step(const Joints& target, const Joints& previous, const ScaraGeome
   return q.cwiseMax(previous - step).cwiseMin(previous + step);
 }
 
-Arm::Arm(const Config& config)
-    : config_(config), endpoint_(config.address + ":" + std::to_string(config.port)) {
+Arm::Arm(const Config& config) : config_(config), endpoint_(config.address + ":" + std::to_string(config.port)) {
   sockaddr_in controller{};
   controller.sin_family = AF_INET;
   controller.sin_port = htons(config_.port);

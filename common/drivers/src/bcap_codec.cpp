@@ -54,7 +54,9 @@ void put_bstr(std::vector<uint8_t>& o, const std::string& s) {
 void put_variant(std::vector<uint8_t>& o, const Variant& v) {
   put16(o, v.vt);
   switch (v.vt) {
-    case kVtEmpty: put32(o, 1); return;
+    case kVtEmpty:
+      put32(o, 1);
+      return;
     case kVtI2:
     case kVtBool:
       put32(o, 1);
@@ -74,8 +76,14 @@ void put_variant(std::vector<uint8_t>& o, const Variant& v) {
       put32(o, bits);
       return;
     }
-    case kVtR8: put32(o, 1); put_r8(o, v.real); return;
-    case kVtBstr: put32(o, 1); put_bstr(o, v.text); return;
+    case kVtR8:
+      put32(o, 1);
+      put_r8(o, v.real);
+      return;
+    case kVtBstr:
+      put32(o, 1);
+      put_bstr(o, v.text);
+      return;
     case kVtArray | kVtR8:
       put32(o, static_cast<uint32_t>(v.reals.size()));
       for (double d : v.reals) put_r8(o, d);
@@ -108,8 +116,8 @@ bool get_variant(const uint8_t* p, std::size_t size, Variant& v, std::size_t& us
   std::size_t at = 6;
   const auto need = [&](std::size_t n) {
     if (size - at >= n) return true;
-    error = "VARIANT " + v.type_name() + " needs " + std::to_string(n) + " bytes, " + std::to_string(size - at) +
-            " left";
+    error =
+        "VARIANT " + v.type_name() + " needs " + std::to_string(n) + " bytes, " + std::to_string(size - at) + " left";
     return false;
   };
   const bool array = (v.vt & kVtArray) != 0;
@@ -119,7 +127,8 @@ bool get_variant(const uint8_t* p, std::size_t size, Variant& v, std::size_t& us
     return false;
   }
   switch (v.vt) {
-    case kVtEmpty: break;
+    case kVtEmpty:
+      break;
     case kVtI2:
     case kVtBool:
       if (!need(2)) return false;
@@ -257,8 +266,8 @@ bool Variant::is_integer() const {
 
 std::string Variant::type_name() const {
   const uint16_t base = vt & uint16_t(~kVtArray);
-  const char* names[] = {"VT_EMPTY", "VT_NULL", "VT_I2", "VT_I4", "VT_R4", "VT_R8", "VT_CY", "VT_DATE",
-                         "VT_BSTR", "VT_DISPATCH", "VT_ERROR", "VT_BOOL", "VT_VARIANT"};
+  const char* names[] = {"VT_EMPTY", "VT_NULL", "VT_I2",       "VT_I4",    "VT_R4",   "VT_R8",     "VT_CY",
+                         "VT_DATE",  "VT_BSTR", "VT_DISPATCH", "VT_ERROR", "VT_BOOL", "VT_VARIANT"};
   std::string s = base < 13 ? names[base] : base == kVtUi4 ? "VT_UI4" : "VT_" + std::to_string(base);
   if (vt & kVtArray) {
     const std::size_t n = base == kVtVariant ? items.size() : base == kVtI4 ? integers.size() : reals.size();
@@ -332,8 +341,8 @@ bool decode(const uint8_t* data, std::size_t size, Packet& out, std::string& err
       return false;
     }
     if (used != length) {
-      error = "argument " + std::to_string(i + 1) + " (" + out.args[i].type_name() + ") takes " +
-              std::to_string(used) + " bytes, its length field says " + std::to_string(length);
+      error = "argument " + std::to_string(i + 1) + " (" + out.args[i].type_name() + ") takes " + std::to_string(used) +
+              " bytes, its length field says " + std::to_string(length);
       return false;
     }
     at += length;
@@ -386,15 +395,24 @@ std::string hresult_hex(int32_t hr) {
 
 std::string hresult_meaning(int32_t hr) {
   switch (static_cast<uint32_t>(hr)) {
-    case kETimeout: return "E_TIMEOUT";
-    case kEInvalidPacket: return "E_INVALIDPACKET";
-    case kEInvalidArg: return "E_INVALIDARG";
-    case kEHandle: return "E_HANDLE";
-    case kEInvalidCmdName: return "E_INVALID_CMD_NAME";
-    case kENotSlaveMode: return "not in slave mode";
-    case kESpeedLimitOver: return "command speed limit over";
-    case kEBufferFull: return "E_BUF_FULL";
-    default: return "";
+    case kETimeout:
+      return "E_TIMEOUT";
+    case kEInvalidPacket:
+      return "E_INVALIDPACKET";
+    case kEInvalidArg:
+      return "E_INVALIDARG";
+    case kEHandle:
+      return "E_HANDLE";
+    case kEInvalidCmdName:
+      return "E_INVALID_CMD_NAME";
+    case kENotSlaveMode:
+      return "not in slave mode";
+    case kESpeedLimitOver:
+      return "command speed limit over";
+    case kEBufferFull:
+      return "E_BUF_FULL";
+    default:
+      return "";
   }
 }
 

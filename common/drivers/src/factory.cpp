@@ -14,8 +14,10 @@ namespace {
 // a build without the simulator (CELL_WITH_MUJOCO=OFF): `driver: sim` is a configuration
 // error, reported as an unknown driver is (file, field, what this build offers)
 [[noreturn]] void no_simulator(const ConfigNode& section, const std::string& real) {
-  section.fail("driver", "'sim' needs the simulator and this build has none (built with CELL_WITH_MUJOCO=OFF); "
-                         "this build's driver: " + real);
+  section.fail("driver",
+               "'sim' needs the simulator and this build has none (built with CELL_WITH_MUJOCO=OFF); "
+               "this build's driver: " +
+                   real);
 }
 }  // namespace
 #endif

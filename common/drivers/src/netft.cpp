@@ -35,8 +35,10 @@ Config config_from_config(const ConfigNode& sensor_section) {
   c.address = s.text("address");
   in_addr parsed{};
   if (inet_pton(AF_INET, c.address.c_str(), &parsed) != 1)
-    s.fail("address", "expected the sensor's IPv4 address, such as 192.168.1.1 (a name would need a lookup at "
-                      "start-up), got '" + c.address + "'");
+    s.fail("address",
+           "expected the sensor's IPv4 address, such as 192.168.1.1 (a name would need a lookup at "
+           "start-up), got '" +
+               c.address + "'");
   c.port = static_cast<uint16_t>(s.integer_or("port", kDefaultPort, 1, 65535));
   // optional: the sensor's own calibration is read at start-up (netft.hpp)
   if (s.has("counts_per_force")) c.counts_per_force = s.number("counts_per_force", 1.0, 1e9);
@@ -85,7 +87,8 @@ Sensor::Sensor(const Config& config) : config_(config), endpoint_(config.address
   if (inet_pton(AF_INET, config_.address.c_str(), &device.sin_addr) != 1)
     throw std::runtime_error("netft: '" + config_.address + "' is not an IPv4 address");
   fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) throw std::runtime_error("netft: cannot open a UDP socket for " + endpoint_ + ": " + std::strerror(errno));
+  if (fd_ < 0)
+    throw std::runtime_error("netft: cannot open a UDP socket for " + endpoint_ + ": " + std::strerror(errno));
   try {
     // connected: datagrams from anywhere else are not ours, and the kernel drops them
     if (connect(fd_, reinterpret_cast<const sockaddr*>(&device), sizeof device) != 0)
@@ -106,8 +109,9 @@ Sensor::Sensor(const Config& config) : config_(config), endpoint_(config.address
     while (!have_pending_) {
       const int64_t now = monotonic_ns();
       if (now >= deadline) {
-        std::string why = "(is the sensor powered and reachable at that address, on that port, and is no other "
-                          "client streaming from it?)";
+        std::string why =
+            "(is the sensor powered and reachable at that address, on that port, and is no other "
+            "client streaming from it?)";
         if (faulted_ > 0)
           why = "(" + std::to_string(faulted_.load()) + " records came, each with a fault in its status word, last " +
                 hex(last_status_) + "; sensor.netft.fault_status_mask is " + hex(config_.fault_status_mask) + ")";
@@ -188,14 +192,16 @@ void Sensor::read_calibration() {
             break;
           }
           const ssize_t n = ::recv(fd, answer + got, sizeof answer - got, 0);
-          if (n <= 0) why = "the connection closed before the answer to READCALINFO";
-          else got += static_cast<std::size_t>(n);
+          if (n <= 0)
+            why = "the connection closed before the answer to READCALINFO";
+          else
+            got += static_cast<std::size_t>(n);
         }
         if (why.empty() && !decode_calibration(answer, got, cal))
           why = "an answer to READCALINFO of " + std::to_string(got) + " bytes without its header";
-        else if (why.empty() && (newtons_per_force_unit(cal.force_unit) == 0 ||
-                                 newton_metres_per_torque_unit(cal.torque_unit) == 0 || cal.counts_per_force == 0 ||
-                                 cal.counts_per_torque == 0))
+        else if (why.empty() &&
+                 (newtons_per_force_unit(cal.force_unit) == 0 || newton_metres_per_torque_unit(cal.torque_unit) == 0 ||
+                  cal.counts_per_force == 0 || cal.counts_per_torque == 0))
           why = "a calibration with unknown units (codes " + std::to_string(cal.force_unit) + ", " +
                 std::to_string(cal.torque_unit) + ") or zero counts";
         have = why.empty();
@@ -235,8 +241,8 @@ void Sensor::read_calibration() {
   };
   compare("counts_per_force", config_.counts_per_force, cpf, cal.counts_per_force, force_unit_name(cal.force_unit),
           "N");
-  compare("counts_per_torque", config_.counts_per_torque, cpt, cal.counts_per_torque,
-          torque_unit_name(cal.torque_unit), "(N*m)");
+  compare("counts_per_torque", config_.counts_per_torque, cpt, cal.counts_per_torque, torque_unit_name(cal.torque_unit),
+          "(N*m)");
   config_.counts_per_force = cpf;
   config_.counts_per_torque = cpt;
   calibration_from_sensor_ = true;
@@ -253,8 +259,7 @@ bool Sensor::send(Command command) {
   const auto request = encode_request(command, 0);  // 0 samples: stream until told to stop
   if (::send(fd_, request.data(), request.size(), 0) == static_cast<ssize_t>(request.size())) return true;
   if (error_log_.allow())
-    log_error("netft: sending the request to " + endpoint_ + " failed: " + std::strerror(errno) +
-              error_log_.note());
+    log_error("netft: sending the request to " + endpoint_ + " failed: " + std::strerror(errno) + error_log_.note());
   return false;
 }
 
@@ -325,8 +330,7 @@ bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
   const int ms = static_cast<int>(std::max<int64_t>(1, (timeout_ns + 999999) / 1000000));
   const int ready = poll(&pfd, 1, ms);
   if (ready < 0 && errno != EINTR && error_log_.allow())
-    log_error("netft: poll on the socket of " + endpoint_ + " failed: " + std::strerror(errno) +
-              error_log_.note());
+    log_error("netft: poll on the socket of " + endpoint_ + " failed: " + std::strerror(errno) + error_log_.note());
   return ready > 0 && take_datagram(out) == Datagram::reading;
 }
 
@@ -384,8 +388,10 @@ Sensor::Datagram Sensor::take_datagram(RawSample& out) {
     last_status_ = record.status;
     if (status_log_.allow())
       log_error("netft: the sensor reports status " + hex(record.status) + " (record " +
-                std::to_string(record.rdt_sequence) + "): reading dropped; see the sensor's manual for the bits, and "
-                "sensor.netft.fault_status_mask for which of them drop a reading" + status_log_.note());
+                std::to_string(record.rdt_sequence) +
+                "): reading dropped; see the sensor's manual for the bits, and "
+                "sensor.netft.fault_status_mask for which of them drop a reading" +
+                status_log_.note());
     return Datagram::dropped;
   }
   last_good_ns_ = monotonic_ns();

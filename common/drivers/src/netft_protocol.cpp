@@ -84,25 +84,39 @@ bool decode_calibration(const uint8_t* data, std::size_t size, Calibration& out)
 // the conversions of the units the Net F/T's codes name (exact by definition of each unit)
 double newtons_per_force_unit(uint8_t code) {
   switch (code) {
-    case 1: return 4.4482216152605;     // lbf
-    case 2: return 1.0;                 // N
-    case 3: return 4448.2216152605;     // klbf
-    case 4: return 1000.0;              // kN
-    case 5: return 9.80665;             // kgf
-    case 6: return 0.00980665;          // gf
-    default: return 0.0;
+    case 1:
+      return 4.4482216152605;  // lbf
+    case 2:
+      return 1.0;  // N
+    case 3:
+      return 4448.2216152605;  // klbf
+    case 4:
+      return 1000.0;  // kN
+    case 5:
+      return 9.80665;  // kgf
+    case 6:
+      return 0.00980665;  // gf
+    default:
+      return 0.0;
   }
 }
 
 double newton_metres_per_torque_unit(uint8_t code) {
   switch (code) {
-    case 1: return 0.112984829027617;   // lbf-in
-    case 2: return 1.3558179483314;     // lbf-ft
-    case 3: return 1.0;                 // N-m
-    case 4: return 0.001;               // N-mm
-    case 5: return 0.0980665;           // kgf-cm
-    case 6: return 1000.0;              // kN-m
-    default: return 0.0;
+    case 1:
+      return 0.112984829027617;  // lbf-in
+    case 2:
+      return 1.3558179483314;  // lbf-ft
+    case 3:
+      return 1.0;  // N-m
+    case 4:
+      return 0.001;  // N-mm
+    case 5:
+      return 0.0980665;  // kgf-cm
+    case 6:
+      return 1000.0;  // kN-m
+    default:
+      return 0.0;
   }
 }
 

@@ -68,7 +68,8 @@ void InProcessCell::reset_joints(uint64_t seed, const Joints& q) {
   }
   pipeline_ = std::make_unique<sensing::WrenchPipeline>(config_.sensor);
   servo_ = std::make_unique<motion::Servo>(kinematics_, config_.motion);
-  runner_ = std::make_unique<control::TaskRunner>(config_.force, static_cast<control::TaskRunnerOutput&>(*this));  // a fresh cell-force
+  runner_ = std::make_unique<control::TaskRunner>(
+      config_.force, static_cast<control::TaskRunnerOutput&>(*this));  // a fresh cell-force
   status_ = control::TaskStatus{};
   wrench_ = sensing::Processed{};
   last_command_ = control::Command::stop();
@@ -144,8 +145,8 @@ void InProcessCell::idle(double seconds) {
   for (long i = 0; i < n; ++i) tick();
 }
 
-TaskResult InProcessCell::run_task(const std::string& strategy, const control::NamedValues& params,
-                                   double timeout_s, Trace* trace, const control::StrategyInputs& inputs) {
+TaskResult InProcessCell::run_task(const std::string& strategy, const control::NamedValues& params, double timeout_s,
+                                   Trace* trace, const control::StrategyInputs& inputs) {
   const auto wall0 = std::chrono::steady_clock::now();
   TaskResult res;
   res.strategy = strategy;
@@ -184,10 +185,10 @@ TaskResult InProcessCell::run_task(const std::string& strategy, const control::N
       const Pose p = servo_->measured_pose();
       const auto& f = wrench_.wrench.force;
       const auto& m = wrench_.wrench.torque;
-      const Eigen::Vector4d v = last_command_.kind == control::CommandKind::twist ? last_command_.twist
-                                                                                    : Eigen::Vector4d::Zero();
-      trace->push_back({double(now_ns_ - start_ns) * 1e-9, p(0), p(1), p(2), p(3), f(0), f(1), f(2), m(0), m(1),
-                        m(2), v(0), v(1), v(2), v(3)});
+      const Eigen::Vector4d v =
+          last_command_.kind == control::CommandKind::twist ? last_command_.twist : Eigen::Vector4d::Zero();
+      trace->push_back({double(now_ns_ - start_ns) * 1e-9, p(0), p(1), p(2), p(3), f(0), f(1), f(2), m(0), m(1), m(2),
+                        v(0), v(1), v(2), v(3)});
     }
     if (!runner_->running()) return ended();
   }

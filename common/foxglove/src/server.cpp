@@ -43,8 +43,12 @@ uint32_t get_le32(const uint8_t* p) {
 }
 
 json channel_json(const Channel& c) {
-  return json{{"id", c.id},           {"topic", c.topic},   {"encoding", c.encoding}, {"schemaName", c.schema_name},
-              {"schema", c.schema}, {"schemaEncoding", c.schema_encoding}};
+  return json{{"id", c.id},
+              {"topic", c.topic},
+              {"encoding", c.encoding},
+              {"schemaName", c.schema_name},
+              {"schema", c.schema},
+              {"schemaEncoding", c.schema_encoding}};
 }
 
 std::string join(const std::set<std::string>& s) {
@@ -66,7 +70,7 @@ struct Server::Impl {
   // shared with callers' threads
   mutable std::mutex mutex;
   std::map<uint32_t, Channel> channels;
-  std::map<uint32_t, int> subscribers;  // channel id -> subscriptions over all clients
+  std::map<uint32_t, int> subscribers;                             // channel id -> subscriptions over all clients
   std::map<uint32_t, std::shared_ptr<std::vector<uint8_t>>> last;  // keep_last channels' latest frame
   uint32_t next_channel = 1;
   std::atomic<size_t> pending{0};
@@ -133,8 +137,9 @@ struct Server::Impl {
 
   void on_text(Hdl h, Client& c, const std::string& text) {
     if (text.size() > kMaxClientText) {
-      status(h, Level::error, "message of " + std::to_string(text.size()) + " bytes refused (at most " +
-                                  std::to_string(kMaxClientText) + ")");
+      status(h, Level::error,
+             "message of " + std::to_string(text.size()) + " bytes refused (at most " + std::to_string(kMaxClientText) +
+                 ")");
       return;
     }
     json m;
@@ -184,8 +189,9 @@ struct Server::Impl {
         for (const auto& s : m.at("subscriptionIds")) unsubscribe(c, s.get<uint32_t>());
       } else if (op == "advertise") {
         if (options.publishable_topics.empty()) {
-          status(h, Level::error, "advertise: this bridge does not take messages from clients (it was started without "
-                                  "--allow-publish)");
+          status(h, Level::error,
+                 "advertise: this bridge does not take messages from clients (it was started without "
+                 "--allow-publish)");
           return;
         }
         for (const auto& ch : m.at("channels")) {
@@ -193,8 +199,9 @@ struct Server::Impl {
           ClientChannel cc{ch.at("topic").get<std::string>(), ch.at("encoding").get<std::string>(),
                            ch.value("schemaName", std::string())};
           if (!options.publishable_topics.count(cc.topic)) {
-            status(h, Level::error, "advertise: clients may not publish on '" + cc.topic +
-                                        "' (allowed: " + join(options.publishable_topics) + ")");
+            status(h, Level::error,
+                   "advertise: clients may not publish on '" + cc.topic +
+                       "' (allowed: " + join(options.publishable_topics) + ")");
             continue;
           }
           c.advertised[id] = cc;
@@ -225,7 +232,8 @@ struct Server::Impl {
     }
     std::string why = "this bridge takes no messages from clients";
     if (on_client_message)
-      why = on_client_message({it->second.topic, it->second.encoding, it->second.schema_name, p + 5, payload.size() - 5});
+      why =
+          on_client_message({it->second.topic, it->second.encoding, it->second.schema_name, p + 5, payload.size() - 5});
     if (why.empty()) {
       ++accepted;
     } else {
@@ -237,8 +245,10 @@ struct Server::Impl {
   void on_message(Hdl h, WsServer::message_ptr msg) {
     auto it = clients.find(h);
     if (it == clients.end() || it->second.closing) return;
-    if (msg->get_opcode() == websocketpp::frame::opcode::text) on_text(h, it->second, msg->get_payload());
-    else on_binary(h, it->second, msg->get_payload());
+    if (msg->get_opcode() == websocketpp::frame::opcode::text)
+      on_text(h, it->second, msg->get_payload());
+    else
+      on_binary(h, it->second, msg->get_payload());
   }
 
   void deliver(uint32_t channel, std::vector<uint8_t>& frame) {

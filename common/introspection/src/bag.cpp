@@ -31,8 +31,10 @@ class Statement {
   Statement& operator=(const Statement&) = delete;
   sqlite3_stmt* get() { return s_; }
   void blob(int i, const std::vector<uint8_t>& b) {
-    if (b.empty()) sqlite3_bind_null(s_, i);
-    else sqlite3_bind_blob(s_, i, b.data(), static_cast<int>(b.size()), SQLITE_TRANSIENT);
+    if (b.empty())
+      sqlite3_bind_null(s_, i);
+    else
+      sqlite3_bind_blob(s_, i, b.data(), static_cast<int>(b.size()), SQLITE_TRANSIENT);
   }
   void text(int i, const std::string& t) { sqlite3_bind_text(s_, i, t.c_str(), -1, SQLITE_TRANSIENT); }
   void run() {
@@ -68,10 +70,10 @@ BagWriter::BagWriter(const std::string& path, int domain) {
   exec("PRAGMA journal_mode=WAL");
   exec("PRAGMA synchronous=NORMAL");
   exec(kSchema);
-  const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                          std::chrono::system_clock::now().time_since_epoch()).count();
-  exec("INSERT INTO meta VALUES('format', 'cell-bag 1'), ('created_ns', '" + std::to_string(now) +
-       "'), ('domain', '" + std::to_string(domain) + "'), ('recorder', 'cellctl record')");
+  const int64_t now =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  exec("INSERT INTO meta VALUES('format', 'cell-bag 1'), ('created_ns', '" + std::to_string(now) + "'), ('domain', '" +
+       std::to_string(domain) + "'), ('recorder', 'cellctl record')");
   if (sqlite3_prepare_v2(db_, "INSERT INTO samples(topic_id, recv_ns, source_ns, data) VALUES(?, ?, ?, ?)", -1,
                          &insert_, nullptr) != SQLITE_OK)
     throw BagError(std::string("sqlite: ") + sqlite3_errmsg(db_));
@@ -106,8 +108,10 @@ int64_t BagWriter::add_topic(const BagTopic& t) {
   s.blob(5, t.type_identifier);
   s.blob(6, t.type_object);
   s.blob(7, t.type_information);
-  if (t.type_idl.empty()) sqlite3_bind_null(s.get(), 8);
-  else s.text(8, t.type_idl);
+  if (t.type_idl.empty())
+    sqlite3_bind_null(s.get(), 8);
+  else
+    s.text(8, t.type_idl);
   s.run();
   return sqlite3_last_insert_rowid(db_);
 }

@@ -67,7 +67,8 @@ Graph::Graph(int domain, const std::string& name, const std::string& profiles_pa
     throw IntrospectionError("cannot load the DDS profiles file '" + profiles_path + "'");
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile("cell_participant", qos) != ReturnCode::RETCODE_OK)
-    throw IntrospectionError("the DDS profiles file '" + profiles_path + "' has no participant profile 'cell_participant'");
+    throw IntrospectionError("the DDS profiles file '" + profiles_path +
+                             "' has no participant profile 'cell_participant'");
   qos.name(name);
   // DDS-Security as every participant of the cell has it (CELL_SECURITY_DIR, CELL_IDENTITY)
   cell::dds::configure_security(qos, profiles_path, name);
@@ -75,8 +76,8 @@ Graph::Graph(int domain, const std::string& name, const std::string& profiles_pa
   // we publish (play). Fast DDS 2.9 has no XML for these, so they are set here.
   qos.wire_protocol().builtin.typelookup_config.use_client = true;
   qos.wire_protocol().builtin.typelookup_config.use_server = true;
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos, this,
-                                             fdds::StatusMask::none());
+  participant_ =
+      factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos, this, fdds::StatusMask::none());
   if (!participant_) throw IntrospectionError("cannot create a DDS participant on domain " + std::to_string(domain));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -105,8 +106,10 @@ void Graph::on_participant_discovery(fdds::DomainParticipant*, rtps::Participant
     case rtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT: {
       participants_.erase(prefix);
       for (auto it = endpoints_.begin(); it != endpoints_.end();) {
-        if (it->first.rfind(prefix, 0) == 0) it = endpoints_.erase(it);
-        else ++it;
+        if (it->first.rfind(prefix, 0) == 0)
+          it = endpoints_.erase(it);
+        else
+          ++it;
       }
       break;
     }
@@ -159,20 +162,32 @@ void Graph::on_subscriber_discovery(fdds::DomainParticipant*, rtps::ReaderDiscov
 
 // TypeLookup replies (and type objects seen in discovery): keep every complete type object,
 // so that the types depending on it can be built.
-void Graph::on_type_discovery(fdds::DomainParticipant*, const rtps::SampleIdentity&, const eprosima::fastrtps::string_255&,
-                              const ftypes::TypeIdentifier* id, const ftypes::TypeObject* obj, ftypes::DynamicType_ptr) {
+void Graph::on_type_discovery(fdds::DomainParticipant*, const rtps::SampleIdentity&,
+                              const eprosima::fastrtps::string_255&, const ftypes::TypeIdentifier* id,
+                              const ftypes::TypeObject* obj, ftypes::DynamicType_ptr) {
   if (!id || !obj || obj->_d() != ftypes::EK_COMPLETE || !is_hashed(*id)) return;
   auto* f = ftypes::TypeObjectFactory::get_instance();
   if (f->get_type_object(id)) return;
   std::string name;
   const auto& c = obj->complete();
   switch (c._d()) {
-    case ftypes::TK_STRUCTURE: name = c.struct_type().header().detail().type_name(); break;
-    case ftypes::TK_ENUM: name = c.enumerated_type().header().detail().type_name(); break;
-    case ftypes::TK_ALIAS: name = c.alias_type().header().detail().type_name(); break;
-    case ftypes::TK_UNION: name = c.union_type().header().detail().type_name(); break;
-    case ftypes::TK_BITMASK: name = c.bitmask_type().header().detail().type_name(); break;
-    default: return;
+    case ftypes::TK_STRUCTURE:
+      name = c.struct_type().header().detail().type_name();
+      break;
+    case ftypes::TK_ENUM:
+      name = c.enumerated_type().header().detail().type_name();
+      break;
+    case ftypes::TK_ALIAS:
+      name = c.alias_type().header().detail().type_name();
+      break;
+    case ftypes::TK_UNION:
+      name = c.union_type().header().detail().type_name();
+      break;
+    case ftypes::TK_BITMASK:
+      name = c.bitmask_type().header().detail().type_name();
+      break;
+    default:
+      return;
   }
   if (!name.empty()) f->add_type_object(name, id, obj);
 }
@@ -244,8 +259,8 @@ std::vector<ftypes::TypeIdentifier> Graph::missing_dependencies(const TopicInfo&
   std::vector<ftypes::TypeIdentifier> missing;
   if (!t.type_info) return missing;
   const auto& complete = t.type_info->complete();
-  const auto& deps = complete.dependent_typeids().empty() ? t.type_info->minimal().dependent_typeids()
-                                                          : complete.dependent_typeids();
+  const auto& deps =
+      complete.dependent_typeids().empty() ? t.type_info->minimal().dependent_typeids() : complete.dependent_typeids();
   for (const auto& d : deps) {
     const ftypes::TypeIdentifier& id = d.type_id();
     if (is_hashed(id) && f->get_type_object(&id) == nullptr) missing.push_back(id);

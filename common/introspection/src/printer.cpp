@@ -54,22 +54,83 @@ std::string quote_text(const std::string& s) {
 /// The scalar member `id` of `d` (a struct, or a collection with `id` = index) as text.
 std::string scalar(DynamicData* d, MemberId id, const DynamicType_ptr& t) {
   switch (t->get_kind()) {
-    case ftypes::TK_BOOLEAN: { bool v = false; d->get_bool_value(v, id); return v ? "true" : "false"; }
-    case ftypes::TK_BYTE: { ftypes::octet v = 0; d->get_byte_value(v, id); return std::to_string(unsigned(v)); }
-    case ftypes::TK_INT16: { int16_t v = 0; d->get_int16_value(v, id); return std::to_string(v); }
-    case ftypes::TK_UINT16: { uint16_t v = 0; d->get_uint16_value(v, id); return std::to_string(v); }
-    case ftypes::TK_INT32: { int32_t v = 0; d->get_int32_value(v, id); return std::to_string(v); }
-    case ftypes::TK_UINT32: { uint32_t v = 0; d->get_uint32_value(v, id); return std::to_string(v); }
-    case ftypes::TK_INT64: { int64_t v = 0; d->get_int64_value(v, id); return std::to_string(v); }
-    case ftypes::TK_UINT64: { uint64_t v = 0; d->get_uint64_value(v, id); return std::to_string(v); }
-    case ftypes::TK_FLOAT32: { float v = 0; d->get_float32_value(v, id); return number(double(v)); }
-    case ftypes::TK_FLOAT64: { double v = 0; d->get_float64_value(v, id); return number(v); }
-    case ftypes::TK_FLOAT128: { long double v = 0; d->get_float128_value(v, id); return number(double(v)); }
-    case ftypes::TK_CHAR8: { char v = 0; d->get_char8_value(v, id); return quote_text(std::string(1, v)); }
-    case ftypes::TK_STRING8: { std::string v; d->get_string_value(v, id); return quote_text(v); }
-    case ftypes::TK_ENUM: { std::string v; d->get_enum_value(v, id); return v; }
-    case ftypes::TK_BITMASK: { uint64_t v = 0; d->get_uint64_value(v, id); return std::to_string(v); }
-    default: return "<" + t->get_name() + ">";
+    case ftypes::TK_BOOLEAN: {
+      bool v = false;
+      d->get_bool_value(v, id);
+      return v ? "true" : "false";
+    }
+    case ftypes::TK_BYTE: {
+      ftypes::octet v = 0;
+      d->get_byte_value(v, id);
+      return std::to_string(unsigned(v));
+    }
+    case ftypes::TK_INT16: {
+      int16_t v = 0;
+      d->get_int16_value(v, id);
+      return std::to_string(v);
+    }
+    case ftypes::TK_UINT16: {
+      uint16_t v = 0;
+      d->get_uint16_value(v, id);
+      return std::to_string(v);
+    }
+    case ftypes::TK_INT32: {
+      int32_t v = 0;
+      d->get_int32_value(v, id);
+      return std::to_string(v);
+    }
+    case ftypes::TK_UINT32: {
+      uint32_t v = 0;
+      d->get_uint32_value(v, id);
+      return std::to_string(v);
+    }
+    case ftypes::TK_INT64: {
+      int64_t v = 0;
+      d->get_int64_value(v, id);
+      return std::to_string(v);
+    }
+    case ftypes::TK_UINT64: {
+      uint64_t v = 0;
+      d->get_uint64_value(v, id);
+      return std::to_string(v);
+    }
+    case ftypes::TK_FLOAT32: {
+      float v = 0;
+      d->get_float32_value(v, id);
+      return number(double(v));
+    }
+    case ftypes::TK_FLOAT64: {
+      double v = 0;
+      d->get_float64_value(v, id);
+      return number(v);
+    }
+    case ftypes::TK_FLOAT128: {
+      long double v = 0;
+      d->get_float128_value(v, id);
+      return number(double(v));
+    }
+    case ftypes::TK_CHAR8: {
+      char v = 0;
+      d->get_char8_value(v, id);
+      return quote_text(std::string(1, v));
+    }
+    case ftypes::TK_STRING8: {
+      std::string v;
+      d->get_string_value(v, id);
+      return quote_text(v);
+    }
+    case ftypes::TK_ENUM: {
+      std::string v;
+      d->get_enum_value(v, id);
+      return v;
+    }
+    case ftypes::TK_BITMASK: {
+      uint64_t v = 0;
+      d->get_uint64_value(v, id);
+      return std::to_string(v);
+    }
+    default:
+      return "<" + t->get_name() + ">";
   }
 }
 
@@ -142,20 +203,34 @@ void emit_struct(std::ostream& os, DynamicData* d, const DynamicType_ptr& t, int
 
 const char* primitive_name(TypeKind k) {
   switch (k) {
-    case ftypes::TK_BOOLEAN: return "boolean";
-    case ftypes::TK_BYTE: return "octet";
-    case ftypes::TK_INT16: return "short";
-    case ftypes::TK_UINT16: return "unsigned short";
-    case ftypes::TK_INT32: return "long";
-    case ftypes::TK_UINT32: return "unsigned long";
-    case ftypes::TK_INT64: return "long long";
-    case ftypes::TK_UINT64: return "unsigned long long";
-    case ftypes::TK_FLOAT32: return "float";
-    case ftypes::TK_FLOAT64: return "double";
-    case ftypes::TK_FLOAT128: return "long double";
-    case ftypes::TK_CHAR8: return "char";
-    case ftypes::TK_CHAR16: return "wchar";
-    default: return nullptr;
+    case ftypes::TK_BOOLEAN:
+      return "boolean";
+    case ftypes::TK_BYTE:
+      return "octet";
+    case ftypes::TK_INT16:
+      return "short";
+    case ftypes::TK_UINT16:
+      return "unsigned short";
+    case ftypes::TK_INT32:
+      return "long";
+    case ftypes::TK_UINT32:
+      return "unsigned long";
+    case ftypes::TK_INT64:
+      return "long long";
+    case ftypes::TK_UINT64:
+      return "unsigned long long";
+    case ftypes::TK_FLOAT32:
+      return "float";
+    case ftypes::TK_FLOAT64:
+      return "double";
+    case ftypes::TK_FLOAT128:
+      return "long double";
+    case ftypes::TK_CHAR8:
+      return "char";
+    case ftypes::TK_CHAR16:
+      return "wchar";
+    default:
+      return nullptr;
   }
 }
 
@@ -191,8 +266,10 @@ void define(const DynamicType_ptr& t, std::vector<Definition>& defs, std::set<st
       const std::string ty = spell(m->get_descriptor()->get_type(), defs, done);
       // arrays: the bounds follow the member name
       const auto br = ty.find('[');
-      if (br != std::string::npos) body << "  " << ty.substr(0, br) << " " << m->get_name() << ty.substr(br) << ";\n";
-      else body << "  " << ty << " " << m->get_name() << ";\n";
+      if (br != std::string::npos)
+        body << "  " << ty.substr(0, br) << " " << m->get_name() << ty.substr(br) << ";\n";
+      else
+        body << "  " << ty << " " << m->get_name() << ";\n";
     }
     body << "};\n";
   }
@@ -217,7 +294,7 @@ std::string spell(const DynamicType_ptr& t0, std::vector<Definition>& defs, std:
       const uint32_t b = desc->get_bounds(0);
       const std::string e = spell(desc->get_element_type(), defs, done);
       return b && b != 0xFFFFFFFFu && b != 100 ? "sequence<" + e + ", " + std::to_string(b) + ">"
-                                                            : "sequence<" + e + ">";
+                                               : "sequence<" + e + ">";
     }
     case ftypes::TK_ARRAY: {
       std::string dims;
@@ -244,7 +321,8 @@ std::vector<Definition> definitions(const DynamicType_ptr& type) {
 std::pair<std::vector<std::string>, std::string> split_scope(const std::string& name) {
   std::vector<std::string> parts;
   size_t from = 0;
-  for (size_t at; (at = name.find("::", from)) != std::string::npos; from = at + 2) parts.push_back(name.substr(from, at - from));
+  for (size_t at; (at = name.find("::", from)) != std::string::npos; from = at + 2)
+    parts.push_back(name.substr(from, at - from));
   return {parts, name.substr(from)};
 }
 
@@ -310,11 +388,29 @@ bool read_integer(DynamicData* data, const DynamicType_ptr& type, const std::str
     const DynamicType_ptr mt = base_of(it->second->get_descriptor()->get_type());
     if (i + 1 == parts.size()) {
       switch (mt->get_kind()) {
-        case ftypes::TK_INT64: ok = d->get_int64_value(out, id) == kOk; break;
-        case ftypes::TK_UINT64: { uint64_t v = 0; ok = d->get_uint64_value(v, id) == kOk; out = int64_t(v); break; }
-        case ftypes::TK_INT32: { int32_t v = 0; ok = d->get_int32_value(v, id) == kOk; out = v; break; }
-        case ftypes::TK_UINT32: { uint32_t v = 0; ok = d->get_uint32_value(v, id) == kOk; out = v; break; }
-        default: break;
+        case ftypes::TK_INT64:
+          ok = d->get_int64_value(out, id) == kOk;
+          break;
+        case ftypes::TK_UINT64: {
+          uint64_t v = 0;
+          ok = d->get_uint64_value(v, id) == kOk;
+          out = int64_t(v);
+          break;
+        }
+        case ftypes::TK_INT32: {
+          int32_t v = 0;
+          ok = d->get_int32_value(v, id) == kOk;
+          out = v;
+          break;
+        }
+        case ftypes::TK_UINT32: {
+          uint32_t v = 0;
+          ok = d->get_uint32_value(v, id) == kOk;
+          out = v;
+          break;
+        }
+        default:
+          break;
       }
       break;
     }

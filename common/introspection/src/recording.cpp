@@ -64,7 +64,8 @@ class McapRecording : public RecordingWriter {
   McapRecording(const std::string& path, int domain) : path_(path) {
     if (access(path.c_str(), F_OK) == 0) throw BagError(path + ": already exists");
     try {
-      writer_ = std::make_unique<mcap::Writer>(path, mcap::WriterOptions{"", "cell cellctl (domain " + std::to_string(domain) + ")"});
+      writer_ = std::make_unique<mcap::Writer>(
+          path, mcap::WriterOptions{"", "cell cellctl (domain " + std::to_string(domain) + ")"});
     } catch (const mcap::McapError& e) {
       throw BagError(e.what());
     }
@@ -78,7 +79,8 @@ class McapRecording : public RecordingWriter {
     if (!b.type_object.empty()) meta["dds.type_object"] = hex(b.type_object);
     if (!b.type_information.empty()) meta["dds.type_information"] = hex(b.type_information);
     std::string deps;
-    for (const auto& d : t.dependent) deps += d.type_name + " " + hex(d.type_identifier) + " " + hex(d.type_object) + "\n";
+    for (const auto& d : t.dependent)
+      deps += d.type_name + " " + hex(d.type_identifier) + " " + hex(d.type_object) + "\n";
     if (!deps.empty()) meta["dds.dependent_types"] = deps;
     try {
       // a type not resolved has no schema: schema id 0 is MCAP's "no schema"
@@ -136,7 +138,9 @@ Recording read_mcap(const std::string& path) {
       // channels are known once their first chunk is read (or from the summary)
       const auto& channels = reader.channels();
       auto c = channels.find(channel_id);
-      if (c == channels.end()) throw BagError(path + ": a message on channel " + std::to_string(channel_id) + ", which no channel record defines");
+      if (c == channels.end())
+        throw BagError(path + ": a message on channel " + std::to_string(channel_id) +
+                       ", which no channel record defines");
       BagTopic t;
       t.id = channel_id;
       t.name = c->second.topic;
@@ -169,8 +173,8 @@ Recording read_mcap(const std::string& path) {
     };
     while (reader.next(m)) {
       if (!seen.count(m.channel_id)) topic_of(m.channel_id);
-      r.samples.push_back({m.channel_id, static_cast<int64_t>(m.log_time), static_cast<int64_t>(m.publish_time),
-                           std::move(m.data)});
+      r.samples.push_back(
+          {m.channel_id, static_cast<int64_t>(m.log_time), static_cast<int64_t>(m.publish_time), std::move(m.data)});
     }
     // channels without messages, known from the summary
     for (const auto& [id, c] : reader.channels())

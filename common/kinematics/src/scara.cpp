@@ -6,10 +6,14 @@ namespace cell {
 
 const char* to_string(IkStatus s) {
   switch (s) {
-    case IkStatus::ok: return "ok";
-    case IkStatus::out_of_reach: return "pose out of the arm's reach";
-    case IkStatus::joint_limit: return "pose needs a joint beyond its limit";
-    case IkStatus::not_finite: return "pose is not finite";
+    case IkStatus::ok:
+      return "ok";
+    case IkStatus::out_of_reach:
+      return "pose out of the arm's reach";
+    case IkStatus::joint_limit:
+      return "pose needs a joint beyond its limit";
+    case IkStatus::not_finite:
+      return "pose is not finite";
   }
   return "?";
 }
@@ -38,8 +42,7 @@ ScaraKinematics::ScaraKinematics(const ScaraGeometry& g) : g_(g) {}
 Pose ScaraKinematics::forward(const Joints& q) const {
   const double c1 = std::cos(q(0)), s1 = std::sin(q(0));
   const double c12 = std::cos(q(0) + q(1)), s12 = std::sin(q(0) + q(1));
-  return Pose(g_.l1 * c1 + g_.l2 * c12, g_.l1 * s1 + g_.l2 * s12, q(2) - g_.tool_length,
-              q(0) + q(1) + q(3));
+  return Pose(g_.l1 * c1 + g_.l2 * c12, g_.l1 * s1 + g_.l2 * s12, q(2) - g_.tool_length, q(0) + q(1) + q(3));
 }
 
 Eigen::Matrix4d ScaraKinematics::jacobian(const Joints& q) const {
@@ -59,9 +62,7 @@ Eigen::Vector4d ScaraKinematics::tool_velocity(const Joints& q, const Eigen::Vec
   return jacobian(q) * qd;
 }
 
-IkResult ScaraKinematics::inverse(const Pose& p, const Joints& q_near) const {
-  return inverse(p, q_near, g_.elbow);
-}
+IkResult ScaraKinematics::inverse(const Pose& p, const Joints& q_near) const { return inverse(p, q_near, g_.elbow); }
 
 IkResult ScaraKinematics::inverse(const Pose& p, const Joints& q_near, Elbow elbow) const {
   IkResult r;

@@ -41,8 +41,7 @@ std::vector<std::string> split(const std::string& line) {
   std::string::size_type start = 0;
   while (true) {
     const auto pos = line.find(',', start);
-    out.push_back(trim(line.substr(start, pos == std::string::npos ? std::string::npos
-                                                                    : pos - start)));
+    out.push_back(trim(line.substr(start, pos == std::string::npos ? std::string::npos : pos - start)));
     if (pos == std::string::npos) break;
     start = pos + 1;
   }
@@ -53,16 +52,14 @@ std::string sample_name(std::size_t i) { return "sample " + std::to_string(i); }
 
 }  // namespace
 
-std::vector<std::size_t> select_samples(const std::vector<RunSample>& run,
-                                        const LearningParams& p) {
+std::vector<std::size_t> select_samples(const std::vector<RunSample>& run, const LearningParams& p) {
   if (!(p.force_max >= 0.0) || !std::isfinite(p.force_max))
     throw LearningError("force_max must be a finite number >= 0 [N]");
   if (!(p.torque_max >= 0.0) || !std::isfinite(p.torque_max))
     throw LearningError("torque_max must be a finite number >= 0 [N*m]");
   if (!(p.compliance >= 0.0) || !std::isfinite(p.compliance))
     throw LearningError("compliance must be a finite number >= 0 [m/N]");
-  if (!(p.min_dt >= 0.0) || !std::isfinite(p.min_dt))
-    throw LearningError("min_dt must be a finite number >= 0 [s]");
+  if (!(p.min_dt >= 0.0) || !std::isfinite(p.min_dt)) throw LearningError("min_dt must be a finite number >= 0 [s]");
   if (!(p.standoff >= 0.0) || !std::isfinite(p.standoff))
     throw LearningError("standoff must be a finite number >= 0 [m]");
   if (!(p.standoff_window > 0.0) || !std::isfinite(p.standoff_window))
@@ -70,16 +67,13 @@ std::vector<std::size_t> select_samples(const std::vector<RunSample>& run,
   if (!(p.wall_force >= 0.0) || !std::isfinite(p.wall_force))
     throw LearningError("wall_force must be a finite number >= 0 [N]");
   if (run.size() < 2)
-    throw LearningError("a reference trajectory needs at least 2 samples, the run has " +
-                        std::to_string(run.size()));
+    throw LearningError("a reference trajectory needs at least 2 samples, the run has " + std::to_string(run.size()));
   for (std::size_t i = 0; i < run.size(); ++i) {
     const RunSample& s = run[i];
-    if (!std::isfinite(s.t) || !s.pose.allFinite() || !s.force.allFinite() ||
-        !std::isfinite(s.torque_z))
+    if (!std::isfinite(s.t) || !s.pose.allFinite() || !s.force.allFinite() || !std::isfinite(s.torque_z))
       throw LearningError(sample_name(i) + ": not finite");
     if (i > 0 && !(s.t > run[i - 1].t))
-      throw LearningError(sample_name(i) + ": time " + std::to_string(s.t) +
-                          " s is not after the previous sample's");
+      throw LearningError(sample_name(i) + ": time " + std::to_string(s.t) + " s is not after the previous sample's");
   }
   std::vector<std::size_t> out;
   out.push_back(0);
@@ -92,8 +86,8 @@ std::vector<std::size_t> select_samples(const std::vector<RunSample>& run,
   return out;
 }
 
-std::vector<std::size_t> thin_samples(const std::vector<RunSample>& run,
-                                      const std::vector<std::size_t>& indices, double min_dt) {
+std::vector<std::size_t> thin_samples(const std::vector<RunSample>& run, const std::vector<std::size_t>& indices,
+                                      double min_dt) {
   if (indices.size() < 2) return indices;
   for (std::size_t k = 0; k < indices.size(); ++k)
     if (indices[k] >= run.size() || (k > 0 && indices[k] <= indices[k - 1]))
@@ -107,29 +101,23 @@ std::vector<std::size_t> thin_samples(const std::vector<RunSample>& run,
   return kept;
 }
 
-ReferenceTrajectory ReferenceTrajectory::from_control_points(std::vector<ControlPoint> points,
-                                                             int degree) {
+ReferenceTrajectory ReferenceTrajectory::from_control_points(std::vector<ControlPoint> points, int degree) {
   const std::size_t n = points.size();
-  if (n < 2)
-    throw LearningError("a reference trajectory needs at least 2 control points, got " +
-                        std::to_string(n));
+  if (n < 2) throw LearningError("a reference trajectory needs at least 2 control points, got " + std::to_string(n));
   if (n > kMaxControlPoints)
-    throw LearningError(std::to_string(n) + " control points, at most " +
-                        std::to_string(kMaxControlPoints) +
+    throw LearningError(std::to_string(n) + " control points, at most " + std::to_string(kMaxControlPoints) +
                         " (the interpolation is a dense solve): raise min_dt");
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(points[i].t) || !points[i].pose.allFinite())
       throw LearningError("control point " + std::to_string(i) + ": not finite");
     if (i > 0 && !(points[i].t > points[i - 1].t))
-      throw LearningError("control point " + std::to_string(i) +
-                          ": time is not after the previous point's");
+      throw LearningError("control point " + std::to_string(i) + ": time is not after the previous point's");
   }
   const int max_degree = int(std::min<std::size_t>(3, n - 1));
   if (degree == 0) degree = max_degree;
   if (degree < 1 || degree > max_degree)
-    throw LearningError("spline degree " + std::to_string(degree) + " with " +
-                        std::to_string(n) + " control points: allowed 1.." +
-                        std::to_string(max_degree));
+    throw LearningError("spline degree " + std::to_string(degree) + " with " + std::to_string(n) +
+                        " control points: allowed 1.." + std::to_string(max_degree));
 
   // time normalised to [0, 1] is the spline parameter
   const double t0 = points.front().t, span = points.back().t - t0;
@@ -142,8 +130,7 @@ ReferenceTrajectory ReferenceTrajectory::from_control_points(std::vector<Control
   for (int v = 0; v < 4; ++v) {
     Eigen::Matrix<double, 1, Eigen::Dynamic> values(1, Eigen::Index(n));
     for (std::size_t i = 0; i < n; ++i) values(Eigen::Index(i)) = points[i].pose(v);
-    splines->s[std::size_t(v)] =
-        Eigen::SplineFitting<Spline1>::Interpolate(values, degree, u);
+    splines->s[std::size_t(v)] = Eigen::SplineFitting<Spline1>::Interpolate(values, degree, u);
   }
   ReferenceTrajectory r;
   r.points_ = std::move(points);
@@ -178,8 +165,7 @@ void ReferenceTrajectory::save(std::ostream& out) const {
   out << "span," << t0() << "," << t_end() << "\n";
   out << "t,x,y,z,theta\n";
   for (const ControlPoint& c : points_)
-    out << c.t << "," << c.pose(0) << "," << c.pose(1) << "," << c.pose(2) << "," << c.pose(3)
-        << "\n";
+    out << c.t << "," << c.pose(0) << "," << c.pose(1) << "," << c.pose(2) << "," << c.pose(3) << "\n";
 }
 
 std::string ReferenceTrajectory::to_text() const {
@@ -212,48 +198,43 @@ ReferenceTrajectory ReferenceTrajectory::load(std::istream& in, const std::strin
     switch (expect) {
       case Expect::degree: {
         double d = 0.0;
-        if (f.size() != 2 || f[0] != "degree")
-          throw LearningError(where + "expected 'degree,N', got '" + l + "'");
+        if (f.size() != 2 || f[0] != "degree") throw LearningError(where + "expected 'degree,N', got '" + l + "'");
         if (!parse_finite_number(f[1], d) || d != std::floor(d) || d < 1 || d > 3)
-          throw LearningError(where + "degree: expected an integer in [1, 3], got '" + f[1] +
-                              "'");
+          throw LearningError(where + "degree: expected an integer in [1, 3], got '" + f[1] + "'");
         degree = int(d);
         expect = Expect::span;
         break;
       }
       case Expect::span:
-        if (f.size() != 3 || f[0] != "span")
-          throw LearningError(where + "expected 'span,T0,T_END', got '" + l + "'");
+        if (f.size() != 3 || f[0] != "span") throw LearningError(where + "expected 'span,T0,T_END', got '" + l + "'");
         if (!parse_finite_number(f[1], t0) || !parse_finite_number(f[2], t_end))
           throw LearningError(where + "span: expected two finite numbers [s], got '" + l + "'");
-        if (!(t_end > t0))
-          throw LearningError(where + "span: T_END must be after T0, got '" + l + "'");
+        if (!(t_end > t0)) throw LearningError(where + "span: T_END must be after T0, got '" + l + "'");
         expect = Expect::header;
         break;
       case Expect::header:
-        if (f.size() != 5 || f[0] != "t" || f[1] != "x" || f[2] != "y" || f[3] != "z" ||
-            f[4] != "theta")
+        if (f.size() != 5 || f[0] != "t" || f[1] != "x" || f[2] != "y" || f[3] != "z" || f[4] != "theta")
           throw LearningError(where + "expected the header 't,x,y,z,theta', got '" + l + "'");
         expect = Expect::points;
         break;
       case Expect::points: {
         if (f.size() != 5)
-          throw LearningError(where + "expected 5 columns (t,x,y,z,theta), got " +
-                              std::to_string(f.size()));
+          throw LearningError(where + "expected 5 columns (t,x,y,z,theta), got " + std::to_string(f.size()));
         ControlPoint c;
         if (!parse_finite_number(f[0], c.t))
           throw LearningError(where + "column t: '" + f[0] + "' is not a finite number");
         for (int v = 0; v < 4; ++v)
           if (!parse_finite_number(f[std::size_t(v) + 1], c.pose(v)))
-            throw LearningError(where + "column " + kVariables[v] + ": '" +
-                                f[std::size_t(v) + 1] + "' is not a finite number");
+            throw LearningError(where + "column " + kVariables[v] + ": '" + f[std::size_t(v) + 1] +
+                                "' is not a finite number");
         if (points.empty() && c.t != t0)
-          throw LearningError(where + "the first control point's time must equal the span's "
-                              "start " + f[0]);
+          throw LearningError(where +
+                              "the first control point's time must equal the span's "
+                              "start " +
+                              f[0]);
         if (!points.empty() && !(c.t > points.back().t))
           throw LearningError(where + "time " + f[0] + " is not after the previous point's; times must increase");
-        if (c.t > t_end)
-          throw LearningError(where + "time " + f[0] + " is after the span's end");
+        if (c.t > t_end) throw LearningError(where + "time " + f[0] + " is after the span's end");
         if (points.size() == kMaxControlPoints)  // before reading a huge file to its end
           throw LearningError(where + "more than " + std::to_string(kMaxControlPoints) + " control points");
         points.push_back(c);
@@ -268,8 +249,7 @@ ReferenceTrajectory ReferenceTrajectory::load(std::istream& in, const std::strin
                                     : expect == Expect::span ? "'span' line"
                                                              : "header 't,x,y,z,theta'"));
   if (points.size() < 2)
-    throw LearningError(origin + ": expected at least 2 control points, got " +
-                        std::to_string(points.size()));
+    throw LearningError(origin + ": expected at least 2 control points, got " + std::to_string(points.size()));
   if (points.back().t != t_end)
     throw LearningError(origin + ": the last control point's time must equal the span's end");
   if (degree > int(std::min<std::size_t>(3, points.size() - 1)))
@@ -298,12 +278,10 @@ static Eigen::Vector2d away_from_wall(const std::vector<RunSample>& run, std::si
   return f.normalized();
 }
 
-ReferenceTrajectory learn_reference_trajectory(const std::vector<RunSample>& run,
-                                               const LearningParams& params) {
+ReferenceTrajectory learn_reference_trajectory(const std::vector<RunSample>& run, const LearningParams& params) {
   const std::vector<std::size_t> selected = select_samples(run, params);
   const std::vector<std::size_t> kept = thin_samples(run, selected, params.min_dt);
-  if (kept.size() < 2)
-    throw LearningError("fewer than 2 control points selected from the run");
+  if (kept.size() < 2) throw LearningError("fewer than 2 control points selected from the run");
   std::vector<ControlPoint> points;
   for (std::size_t i : kept) {
     ControlPoint c{run[i].t, run[i].pose};

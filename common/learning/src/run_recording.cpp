@@ -46,9 +46,9 @@ RunRecorder::~RunRecorder() {
 }
 
 std::size_t format_run_row(const RecordedSample& s, char* buf, std::size_t size) {
-  const int n = std::snprintf(buf, size, "%.6f,%.7f,%.7f,%.7f,%.7f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f", s.t, s.pose[0],
-                              s.pose[1], s.pose[2], s.pose[3], s.force[0], s.force[1], s.force[2], s.torque[0],
-                              s.torque[1], s.torque[2]);
+  const int n =
+      std::snprintf(buf, size, "%.6f,%.7f,%.7f,%.7f,%.7f,%.4f,%.4f,%.4f,%.5f,%.5f,%.5f", s.t, s.pose[0], s.pose[1],
+                    s.pose[2], s.pose[3], s.force[0], s.force[1], s.force[2], s.torque[0], s.torque[1], s.torque[2]);
   return n > 0 && std::size_t(n) < size ? std::size_t(n) : 0;
 }
 
@@ -94,7 +94,8 @@ std::vector<RunSample> load_run(const std::string& path) {
     if (line.empty() || line[0] == '#') continue;
     if (!header_seen) {
       if (line != "t,x,y,z,theta,fx,fy,fz,mx,my,mz")
-        throw LearningError(path + ":" + std::to_string(number) + ": expected the header t,x,y,z,theta,fx,fy,fz,mx,my,mz");
+        throw LearningError(path + ":" + std::to_string(number) +
+                            ": expected the header t,x,y,z,theta,fx,fy,fz,mx,my,mz");
       header_seen = true;
       continue;
     }
@@ -114,7 +115,8 @@ std::vector<RunSample> load_run(const std::string& path) {
     }
     if (got < 11 || *p != '\0') {
       if (last && !ends_with_newline) break;  // the line a kill cut short
-      throw LearningError(path + ":" + std::to_string(number) + ": expected 11 finite numbers t,x,y,z,theta,fx,fy,fz,mx,my,mz, got '" +
+      throw LearningError(path + ":" + std::to_string(number) +
+                          ": expected 11 finite numbers t,x,y,z,theta,fx,fy,fz,mx,my,mz, got '" +
                           (line.size() > 120 ? line.substr(0, 120) + "..." : line) + "'");
     }
     // a run is a function of time: the learning needs strictly increasing times

@@ -18,9 +18,9 @@ namespace {
 
 constexpr uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 constexpr size_t kMagicSize = sizeof kMagic;
-constexpr size_t kRecordHeader = 1 + 8;                       // opcode, content length
-constexpr size_t kFooterRecord = kRecordHeader + 8 + 8 + 4;   // summary_start, summary_offset_start, crc
-constexpr size_t kFooterCrcPrefix = kRecordHeader + 8 + 8;    // what the summary CRC covers of the footer
+constexpr size_t kRecordHeader = 1 + 8;                      // opcode, content length
+constexpr size_t kFooterRecord = kRecordHeader + 8 + 8 + 4;  // summary_start, summary_offset_start, crc
+constexpr size_t kFooterCrcPrefix = kRecordHeader + 8 + 8;   // what the summary CRC covers of the footer
 
 enum Opcode : uint8_t {
   kHeader = 0x01,
@@ -187,8 +187,8 @@ bool parse_schema(Cursor c, Schema& s) { return c.u16(s.id) && c.str(s.name) && 
 bool parse_channel(Cursor c, Channel& ch) {
   uint32_t map_length = 0;
   Cursor map(nullptr, 0);
-  if (!(c.u16(ch.id) && c.u16(ch.schema_id) && c.str(ch.topic) && c.str(ch.message_encoding) &&
-        c.u32(map_length) && c.sub(map_length, map)))
+  if (!(c.u16(ch.id) && c.u16(ch.schema_id) && c.str(ch.topic) && c.str(ch.message_encoding) && c.u32(map_length) &&
+        c.sub(map_length, map)))
     return false;
   ch.metadata.clear();
   while (map.remaining() > 0) {
@@ -215,8 +215,8 @@ bool same(const Schema& a, const Schema& b) {
   return a.id == b.id && a.name == b.name && a.encoding == b.encoding && a.data == b.data;
 }
 bool same(const Channel& a, const Channel& b) {
-  return a.id == b.id && a.schema_id == b.schema_id && a.topic == b.topic &&
-         a.message_encoding == b.message_encoding && a.metadata == b.metadata;
+  return a.id == b.id && a.schema_id == b.schema_id && a.topic == b.topic && a.message_encoding == b.message_encoding &&
+         a.metadata == b.metadata;
 }
 
 struct ChunkIndexEntry {
@@ -235,9 +235,9 @@ struct Writer::Impl {
   WriterOptions options;
   std::FILE* file = nullptr;
   bool closed = false;
-  bool failed = false;   // a write failed: the file is left as it is
-  uint64_t pos = 0;      // bytes written so far
-  uint32_t crc = 0;      // of the data section, then of the summary section
+  bool failed = false;  // a write failed: the file is left as it is
+  uint64_t pos = 0;     // bytes written so far
+  uint32_t crc = 0;     // of the data section, then of the summary section
   bool age_limited = true;
   uint64_t max_age_ns = 0;
 
@@ -296,9 +296,9 @@ struct Writer::Impl {
     put_u64(scratch, 8 + 8 + 8 + 4 + 4 + 8 + static_cast<uint64_t>(chunk.size()));
     put_u64(scratch, chunk_start_time);
     put_u64(scratch, chunk_end_time);
-    put_u64(scratch, chunk.size());                              // uncompressed_size
+    put_u64(scratch, chunk.size());                               // uncompressed_size
     put_u32(scratch, crc_update(0, chunk.data(), chunk.size()));  // uncompressed_crc
-    put_str(scratch, "");                                       // compression: none
+    put_str(scratch, "");                                         // compression: none
     put_u64(scratch, chunk.size());
     emit(scratch);
     emit(chunk);
@@ -439,7 +439,7 @@ struct Writer::Impl {
       }
       end_u32_length(scratch, map, path + ": a chunk index");
       put_u64(scratch, e.message_index_length);
-      put_str(scratch, "");             // compression
+      put_str(scratch, "");              // compression
       put_u64(scratch, e.records_size);  // compressed_size
       put_u64(scratch, e.records_size);  // uncompressed_size
       end_record(scratch, at);
@@ -499,8 +499,7 @@ Writer::Writer(const std::string& path, WriterOptions options) : impl_(std::make
   w.path = path;
   w.options = std::move(options);
   const double age = w.options.chunk_max_age_s;
-  if (!(age >= 0.0))
-    throw McapError(path + ": chunk_max_age_s must be 0 or more (is " + std::to_string(age) + ")");
+  if (!(age >= 0.0)) throw McapError(path + ": chunk_max_age_s must be 0 or more (is " + std::to_string(age) + ")");
   const double age_ns = age * 1e9;
   if (age_ns >= 18e18) {
     w.age_limited = false;
@@ -619,7 +618,7 @@ struct Reader::Impl {
   uint64_t pos = 0;  // the next record of the data section
   uint32_t crc = 0;  // of every byte before pos
   bool done = false;
-  Bytes record;  // the content of the last record read (a chunk's, while its messages are read)
+  Bytes record;                         // the content of the last record read (a chunk's, while its messages are read)
   size_t chunk_pos = 0, chunk_end = 0;  // the chunk's records within `record`
   uint64_t chunk_offset = 0;            // file offset of the chunk record
   uint64_t chunk_records_offset = 0;    // file offset of its first record
@@ -640,8 +639,9 @@ struct Reader::Impl {
     if (offset > size || n > size - offset)
       malformed(offset, "a read of " + std::to_string(n) + " bytes runs past the end of the file");
     if (fseeko(file, static_cast<off_t>(offset), SEEK_SET) != 0 || std::fread(buf, 1, n, file) != n)
-      throw McapError(path + ": cannot read " + std::to_string(n) + " bytes at offset " + std::to_string(offset) +
-                      (std::ferror(file) ? std::string(": ") + std::strerror(errno) : std::string(": the file shrank")));
+      throw McapError(
+          path + ": cannot read " + std::to_string(n) + " bytes at offset " + std::to_string(offset) +
+          (std::ferror(file) ? std::string(": ") + std::strerror(errno) : std::string(": the file shrank")));
   }
 
   void open() {
@@ -696,7 +696,7 @@ struct Reader::Impl {
     uint8_t tail[kFooterRecord + kMagicSize];
     read_at(footer_offset, tail, sizeof tail);
     if (std::memcmp(tail + kFooterRecord, kMagic, kMagicSize) != 0) return false;  // cut off
-    if (tail[0] != kFooter || le64(tail + 1) != 8 + 8 + 4) return false;  // cut off, by chance after a magic
+    if (tail[0] != kFooter || le64(tail + 1) != 8 + 8 + 4) return false;           // cut off, by chance after a magic
     Cursor c(tail + kRecordHeader, 20);
     uint64_t summary_start = 0, summary_offset_start = 0;
     uint32_t summary_crc = 0;
@@ -709,8 +709,8 @@ struct Reader::Impl {
       return false;
     }
     if (summary_start < data_start || summary_start > footer_offset)
-      malformed(footer_offset, "the Footer's summary_start " + std::to_string(summary_start) +
-                                   " is outside the file's records");
+      malformed(footer_offset,
+                "the Footer's summary_start " + std::to_string(summary_start) + " is outside the file's records");
     if (summary_offset_start != 0 && (summary_offset_start < summary_start || summary_offset_start > footer_offset))
       malformed(footer_offset, "the Footer's summary_offset_start " + std::to_string(summary_offset_start) +
                                    " is outside the summary");
@@ -791,7 +791,8 @@ struct Reader::Impl {
     if (n < kMessageFixed) malformed(at, "a Message record is too short (" + std::to_string(n) + " bytes)");
     const uint16_t channel_id = static_cast<uint16_t>(p[0] | (p[1] << 8));
     if (channels.count(channel_id) == 0)
-      malformed(at, "a message on channel id " + std::to_string(channel_id) + ", which no earlier Channel record defines");
+      malformed(at,
+                "a message on channel id " + std::to_string(channel_id) + ", which no earlier Channel record defines");
     if (copy_messages) parse_message(p, n, out);
   }
 
@@ -877,8 +878,8 @@ struct Reader::Impl {
     if (uncompressed_crc != 0) {
       const uint32_t computed = crc_update(0, records, n);
       if (computed != uncompressed_crc)
-        throw McapError(path + ": CRC mismatch in the chunk at offset " + std::to_string(at) + ": its records' CRC32 is " +
-                        hex(computed, 8) + ", the chunk says " + hex(uncompressed_crc, 8));
+        throw McapError(path + ": CRC mismatch in the chunk at offset " + std::to_string(at) +
+                        ": its records' CRC32 is " + hex(computed, 8) + ", the chunk says " + hex(uncompressed_crc, 8));
     }
     chunk_offset = at;
     chunk_records_begin = c.offset();
@@ -897,7 +898,8 @@ struct Reader::Impl {
       if (limit - pos < kRecordHeader) {
         done = true;
         if (complete && pos != limit)
-          malformed(pos, "a record's header is cut off at the data section's end (offset " + std::to_string(limit) + ")");
+          malformed(pos,
+                    "a record's header is cut off at the data section's end (offset " + std::to_string(limit) + ")");
         return false;  // cut off (or the end of a complete file without Data End)
       }
       const uint64_t at = pos;

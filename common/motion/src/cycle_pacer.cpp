@@ -28,10 +28,10 @@ CyclePacerConfig cycle_pacer_config_from_config(const ConfigNode& s, double peri
 
 CyclePacer::CyclePacer(const CyclePacerConfig& config, int64_t now_ns)
     : config_(config),
-      slew_later_ns_(std::llround(double(config.slew_ns) *
-                                  std::min(1.0, config.lock_quantile / (1.0 - config.lock_quantile)))),
-      slew_earlier_ns_(std::llround(double(config.slew_ns) *
-                                    std::min(1.0, (1.0 - config.lock_quantile) / config.lock_quantile))),
+      slew_later_ns_(
+          std::llround(double(config.slew_ns) * std::min(1.0, config.lock_quantile / (1.0 - config.lock_quantile)))),
+      slew_earlier_ns_(
+          std::llround(double(config.slew_ns) * std::min(1.0, (1.0 - config.lock_quantile) / config.lock_quantile))),
       grid_ns_(now_ns + config.period_ns - config.late_ns) {}
 
 int64_t CyclePacer::slot_offset_ns(int64_t arrival_ns) const {

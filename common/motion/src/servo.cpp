@@ -8,11 +8,16 @@ namespace cell::motion {
 
 const char* to_string(Mode m) {
   switch (m) {
-    case Mode::hold: return "hold";
-    case Mode::twist: return "twist";
-    case Mode::pose: return "pose";
-    case Mode::stopped: return "stopped";
-    case Mode::fault: return "fault";
+    case Mode::hold:
+      return "hold";
+    case Mode::twist:
+      return "twist";
+    case Mode::pose:
+      return "pose";
+    case Mode::stopped:
+      return "stopped";
+    case Mode::fault:
+      return "fault";
   }
   return "?";
 }
@@ -120,8 +125,8 @@ void Servo::stop(uint32_t fault, const std::string& why) {
 }
 
 bool Servo::on_command(const ServoCommand& c, int64_t now_ns, int64_t realtime_now_ns) {
-  const bool finite = c.twist.allFinite() && c.pose.allFinite() && std::isfinite(c.linear_speed) &&
-                      std::isfinite(c.angular_speed);
+  const bool finite =
+      c.twist.allFinite() && c.pose.allFinite() && std::isfinite(c.linear_speed) && std::isfinite(c.angular_speed);
   if (!finite) {
     stop(kFaultInvalidCommand, "rejected a command with a non-finite value; robot stopped");
     return false;
@@ -135,9 +140,8 @@ bool Servo::on_command(const ServoCommand& c, int64_t now_ns, int64_t realtime_n
     stop(kFaultInvalidCommand, "rejected a pose command with a negative speed limit; robot stopped");
     return false;
   }
-  if (c.kind == CommandKind::twist &&
-      (c.twist.head<3>().norm() > kImplausibleSpeedFactor * config_.max_linear_speed ||
-       std::abs(c.twist(3)) > kImplausibleSpeedFactor * config_.max_angular_speed)) {
+  if (c.kind == CommandKind::twist && (c.twist.head<3>().norm() > kImplausibleSpeedFactor * config_.max_linear_speed ||
+                                       std::abs(c.twist(3)) > kImplausibleSpeedFactor * config_.max_angular_speed)) {
     char buf[200];
     std::snprintf(buf, sizeof buf,
                   "rejected a twist of %.3g m/s, %.3g rad/s: more than %.0f times the speed limits (%.3g m/s, "
@@ -267,8 +271,7 @@ SetPoint Servo::cycle(int64_t now_ns) {
     mode_ = Mode::stopped;
     hold_measured();
   }
-  if ((mode_ == Mode::twist || mode_ == Mode::pose) &&
-      double(now_ns - command_ns_) * 1e-9 > config_.command_timeout) {
+  if ((mode_ == Mode::twist || mode_ == Mode::pose) && double(now_ns - command_ns_) * 1e-9 > config_.command_timeout) {
     char buf[120];
     std::snprintf(buf, sizeof buf, "no command for %.1f ms (timeout %.1f ms); robot stopped",
                   double(now_ns - command_ns_) * 1e-6, config_.command_timeout * 1e3);
@@ -296,9 +299,8 @@ SetPoint Servo::cycle(int64_t now_ns) {
   } else if (mode_ == Mode::pose) {
     const double lin_speed = command_.linear_speed > 0 ? std::min(command_.linear_speed, config_.max_linear_speed)
                                                        : config_.pose_linear_speed;
-    const double ang_speed = command_.angular_speed > 0
-                                 ? std::min(command_.angular_speed, config_.max_angular_speed)
-                                 : config_.pose_angular_speed;
+    const double ang_speed = command_.angular_speed > 0 ? std::min(command_.angular_speed, config_.max_angular_speed)
+                                                        : config_.pose_angular_speed;
     Pose next = target_;
     Eigen::Vector3d d = command_.pose.head<3>() - target_.head<3>();
     const double dist = d.norm(), max_step = lin_speed * dt;

@@ -11,7 +11,8 @@ PipelineConfig pipeline_config_from_config(const ConfigNode& s) {
   c.cutoff_hz = s.number_or("cutoff_hz", 100.0, 0.0, 5000.0);
   const double rate = s.number("rate_hz", 1.0, 20000.0);
   c.sample_period = 1.0 / rate;
-  if (c.cutoff_hz >= rate / 2.0) s.fail("cutoff_hz", "must be below half of rate_hz (" + std::to_string(rate / 2) + " Hz)");
+  if (c.cutoff_hz >= rate / 2.0)
+    s.fail("cutoff_hz", "must be below half of rate_hz (" + std::to_string(rate / 2) + " Hz)");
   c.force_range = s.number_or("force_range", 660.0, 1.0, 1e5);
   c.torque_range = s.number_or("torque_range", 60.0, 0.01, 1e4);
   return c;

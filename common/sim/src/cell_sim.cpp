@@ -19,9 +19,7 @@ namespace {
 thread_local char last_warning[512] = "";
 
 // MuJoCo's error handler must not return: it becomes a SimError with MuJoCo's message
-[[noreturn]] void on_mujoco_error(const char* msg) {
-  throw SimError(std::string("MuJoCo error: ") + msg);
-}
+[[noreturn]] void on_mujoco_error(const char* msg) { throw SimError(std::string("MuJoCo error: ") + msg); }
 
 // warnings are counted in mjData::warning; the text is kept for the exception tick() throws
 void on_mujoco_warning(const char* msg) {
@@ -53,8 +51,8 @@ SceneModel::SceneModel(const std::string& mjcf_path) {
   char error[1024] = "";
   model_ = mj_loadXML(mjcf_path.c_str(), nullptr, error, sizeof(error));
   if (!model_)
-    throw SimError("cannot load scene '" + mjcf_path + "': " +
-                   (error[0] ? std::string(error) : std::string("unknown MuJoCo error")));
+    throw SimError("cannot load scene '" + mjcf_path +
+                   "': " + (error[0] ? std::string(error) : std::string("unknown MuJoCo error")));
 }
 
 SceneModel::~SceneModel() { mj_deleteModel(model_); }
@@ -89,14 +87,12 @@ CellSim::CellSim(std::shared_ptr<const SceneModel> model, const SimConfig& confi
     const int j = require_id(m_, mjOBJ_JOINT, joints[i], "joint");
     const int expected = i == 2 ? mjJNT_SLIDE : mjJNT_HINGE;
     if (m_->jnt_type[j] != expected)
-      throw SimError(std::string("joint '") + joints[i] + "' must be a " +
-                     (i == 2 ? "slide" : "hinge"));
+      throw SimError(std::string("joint '") + joints[i] + "' must be a " + (i == 2 ? "slide" : "hinge"));
     joint_qpos_[i] = m_->jnt_qposadr[j];
     joint_dof_[i] = m_->jnt_dofadr[j];
     const int a = require_id(m_, mjOBJ_ACTUATOR, actuators[i], "actuator");
     if (m_->actuator_trnid[2 * a] != j)
-      throw SimError(std::string("actuator '") + actuators[i] + "' must drive joint '" +
-                     joints[i] + "'");
+      throw SimError(std::string("actuator '") + actuators[i] + "' must drive joint '" + joints[i] + "'");
     // servo: force = kp ctrl - kp q - kv qd (a position actuator with an affine velocity term)
     const double kp = m_->actuator_gainprm[a * mjNGAIN];
     const double kv = -m_->actuator_biasprm[a * mjNBIAS + 2];
@@ -130,9 +126,9 @@ CellSim::CellSim(std::shared_ptr<const SceneModel> model, const SimConfig& confi
   // the Z axis holds its own weight (the servo's integral term / brake): constant force on q3
   const int q3 = mj_name2id(m_, mjOBJ_JOINT, "q3");
   z_dof_ = joint_dof_[2];
-  z_weight_ = m_->body_subtreemass[m_->jnt_bodyid[q3]] * std::sqrt(
-      m_->opt.gravity[0] * m_->opt.gravity[0] + m_->opt.gravity[1] * m_->opt.gravity[1] +
-      m_->opt.gravity[2] * m_->opt.gravity[2]);
+  z_weight_ = m_->body_subtreemass[m_->jnt_bodyid[q3]] *
+              std::sqrt(m_->opt.gravity[0] * m_->opt.gravity[0] + m_->opt.gravity[1] * m_->opt.gravity[1] +
+                        m_->opt.gravity[2] * m_->opt.gravity[2]);
 
   // hidden sensor mounting: sensor frame = base frame rotated by +yaw about z
   const double c = std::cos(config_.sensor_yaw), s = std::sin(config_.sensor_yaw);
@@ -188,13 +184,12 @@ std::string CellSim::setpoint_violation(const Vec4& q) const {
 void CellSim::tick() {
   for (int k = 0; k < steps_per_tick_; ++k) mj_step(m_, data_);
   // MuJoCo resets the state on a bad acceleration and counts a warning: that is a failure
-  static constexpr int fatal[] = {mjWARN_BADQACC, mjWARN_BADQVEL, mjWARN_BADQPOS,
+  static constexpr int fatal[] = {mjWARN_BADQACC, mjWARN_BADQVEL,     mjWARN_BADQPOS,
                                   mjWARN_BADCTRL, mjWARN_CONTACTFULL, mjWARN_CNSTRFULL};
   for (int w : fatal) {
     if (data_->warning[w].number > 0) {
       data_->warning[w].number = 0;
-      throw SimError("simulation unstable at t = " + std::to_string(data_->time) +
-                     " s: " + std::string(last_warning));
+      throw SimError("simulation unstable at t = " + std::to_string(data_->time) + " s: " + std::string(last_warning));
     }
   }
 }
@@ -217,8 +212,7 @@ RawReading CellSim::read_sensor() {
   // MuJoCo: force of the parent (world) on the table at ft_site, site axes = base axes
   const Vec3 f(data_->sensordata[force_sensor_adr_], data_->sensordata[force_sensor_adr_ + 1],
                data_->sensordata[force_sensor_adr_ + 2]);
-  const Vec3 t(data_->sensordata[torque_sensor_adr_],
-               data_->sensordata[torque_sensor_adr_ + 1],
+  const Vec3 t(data_->sensordata[torque_sensor_adr_], data_->sensordata[torque_sensor_adr_ + 1],
                data_->sensordata[torque_sensor_adr_ + 2]);
   // into the (yawed) sensor frame, then noise and electrical offset
   RawReading r;

@@ -38,8 +38,8 @@ std::string ipv4_or_fail(const ConfigNode& s, const char* what) {
   const std::string address = s.text_or("address", "127.0.0.1");
   in_addr parsed{};
   if (inet_pton(AF_INET, address.c_str(), &parsed) != 1)
-    s.fail("address", std::string("expected the IPv4 address the emulated ") + what + " listens on, got '" +
-                          address + "'");
+    s.fail("address",
+           std::string("expected the IPv4 address the emulated ") + what + " listens on, got '" + address + "'");
   return address;
 }
 
@@ -280,14 +280,18 @@ void BcapController::handle_session(Link& link) {
     const auto& a = request.args;
     const auto handle_is = [&](uint32_t h) { return !a.empty() && a[0].is_integer() && uint32_t(a[0].integer) == h; };
     switch (request.id) {
-      case bcap::kControllerConnect: sent = send_reply(bcap::kOk, {bcap::Variant::ui4(kControllerHandle)}); break;
+      case bcap::kControllerConnect:
+        sent = send_reply(bcap::kOk, {bcap::Variant::ui4(kControllerHandle)});
+        break;
       case bcap::kControllerGetRobot:
         sent = handle_is(kControllerHandle) ? send_reply(bcap::kOk, {bcap::Variant::ui4(kRobotHandle)})
                                             : send_reply(static_cast<int32_t>(bcap::kEHandle), {});
         break;
       case bcap::kControllerDisconnect:
       case bcap::kRobotRelease:
-      case bcap::kVariableRelease: sent = send_reply(bcap::kOk, {}); break;
+      case bcap::kVariableRelease:
+        sent = send_reply(bcap::kOk, {});
+        break;
       case bcap::kRobotGetVariable: {
         const std::string name = a.size() > 1 ? a[1].text : "";
         int index = -1;
@@ -299,10 +303,14 @@ void BcapController::handle_session(Link& link) {
       }
       case bcap::kVariableGetValue: {
         const int64_t index = a.empty() ? -1 : a[0].integer - kVariableHandle;
-        if (index == 0) sent = send_reply(bcap::kOk, {bcap::Variant::r8_array({g.l1 * 1e3, g.l2 * 1e3})});
-        else if (index == 1) sent = send_reply(bcap::kOk, {bcap::Variant::r8_array(to_wire(g.q_min))});
-        else if (index == 2) sent = send_reply(bcap::kOk, {bcap::Variant::r8_array(to_wire(g.q_max))});
-        else sent = send_reply(static_cast<int32_t>(bcap::kEHandle), {});
+        if (index == 0)
+          sent = send_reply(bcap::kOk, {bcap::Variant::r8_array({g.l1 * 1e3, g.l2 * 1e3})});
+        else if (index == 1)
+          sent = send_reply(bcap::kOk, {bcap::Variant::r8_array(to_wire(g.q_min))});
+        else if (index == 2)
+          sent = send_reply(bcap::kOk, {bcap::Variant::r8_array(to_wire(g.q_max))});
+        else
+          sent = send_reply(static_cast<int32_t>(bcap::kEHandle), {});
         break;
       }
       case bcap::kRobotExecute: {
@@ -344,8 +352,9 @@ void BcapController::handle_session(Link& link) {
         } else if (command == "slvMove") {
           if (!slave) {
             ++refused_;  // counted before the reply, which a client may act on at once
-            sent = send_reply(static_cast<int32_t>(bcap::kENotSlaveMode),
-                              {bcap::Variant::bstr("slvMove command was executed while the slave mode was not selected")});
+            sent =
+                send_reply(static_cast<int32_t>(bcap::kENotSlaveMode),
+                           {bcap::Variant::bstr("slvMove command was executed while the slave mode was not selected")});
             break;
           }
           const std::vector<double>& j = a.size() > 2 ? a[2].reals : std::vector<double>{};
@@ -397,7 +406,9 @@ void BcapController::handle_session(Link& link) {
         }
         break;
       }
-      default: sent = send_reply(kENotImpl, {}); break;
+      default:
+        sent = send_reply(kENotImpl, {});
+        break;
     }
     if (!sent) {
       log_info("b-CAP emulator: the client went away");

@@ -20,8 +20,7 @@ SimConfig sim_config_from_config(const ConfigNode& s) {
   const double ratio = c.tick_period / c.timestep;
   if (std::abs(ratio - std::round(ratio)) > 1e-6 * ratio || std::round(ratio) < 1.0)
     s.fail("timestep", "tick_period (" + std::to_string(c.tick_period) +
-                           " s) must be an integer multiple of timestep (" +
-                           std::to_string(c.timestep) + " s)");
+                           " s) must be an integer multiple of timestep (" + std::to_string(c.timestep) + " s)");
 
   // the sensor: hidden mounting yaw, noise, electrical offset
   c.sensor_yaw = s.number_or("sensor_yaw_deg", 0.0, -180.0, 180.0) * M_PI / 180.0;

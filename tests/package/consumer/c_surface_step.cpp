@@ -15,8 +15,8 @@ int main() {
   force << 8.0, 0.0, 0.0;  // pushed back by the wall along +x, 3 N over F_d
   goal << 0.0, 0.0, -1.0;
   const auto& out = law.step(force, torque, goal, angular_goal);
-  std::printf("contact %d normal (%.3f %.3f %.3f) velocity (%.6f %.6f %.6f) m/s\n", out.contact ? 1 : 0,
-              out.normal[0], out.normal[1], out.normal[2], out.velocity[0], out.velocity[1], out.velocity[2]);
+  std::printf("contact %d normal (%.3f %.3f %.3f) velocity (%.6f %.6f %.6f) m/s\n", out.contact ? 1 : 0, out.normal[0],
+              out.normal[1], out.normal[2], out.velocity[0], out.velocity[1], out.velocity[2]);
   const double speed = out.velocity.norm();
   // in contact, N along the force, too much force: move away along N (+x), slide towards the goal (-z), at V_d
   const bool ok = out.contact && std::abs(out.normal[0] - 1.0) < 1e-9 && out.velocity[0] > 0.0 &&

@@ -55,8 +55,7 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("cell-calib-" + std::to_string(::getpid()) + "-" + info->name());
+    path_ = fs::temp_directory_path() / ("cell-calib-" + std::to_string(::getpid()) + "-" + info->name());
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -98,8 +97,7 @@ TEST(SensorFrameFit, RecoversAlphaExactlyForManyAnglesAndRulerDirections) {
     for (double dir_deg : {0.0, 30.0, 90.0, 135.0, -60.0}) {
       const auto contacts = ruler_contacts(alpha_deg * kRad, dir_deg * kRad, {0.5, 0.1}, 6);
       const SensorFrameReport r = fit_sensor_frame(contacts);
-      SCOPED_TRACE("alpha " + std::to_string(alpha_deg) + " deg, ruler " +
-                   std::to_string(dir_deg) + " deg");
+      SCOPED_TRACE("alpha " + std::to_string(alpha_deg) + " deg, ruler " + std::to_string(dir_deg) + " deg");
       EXPECT_NEAR(wrap(r.alpha_rad - alpha_deg * kRad), 0.0, 1e-6);
       EXPECT_NEAR(r.alpha_deg, r.alpha_rad / kRad, 1e-12);
       EXPECT_LT(r.J, 1e-20);
@@ -109,8 +107,7 @@ TEST(SensorFrameFit, RecoversAlphaExactlyForManyAnglesAndRulerDirections) {
       EXPECT_NEAR(r.line_rms, 0.0, 1e-12);
       // N points to the robot's side (the origin) and is perpendicular to the ruler
       EXPECT_GT(r.normal.dot(-r.line_point), 0.0);
-      EXPECT_NEAR(r.normal.dot(Eigen::Vector2d(std::cos(dir_deg * kRad),
-                                               std::sin(dir_deg * kRad))), 0.0, 1e-12);
+      EXPECT_NEAR(r.normal.dot(Eigen::Vector2d(std::cos(dir_deg * kRad), std::sin(dir_deg * kRad))), 0.0, 1e-12);
       ++checked;
     }
   }
@@ -194,8 +191,7 @@ TEST(SensorFrameFit, ReportMatchesAHandComputation) {
 // The paper's table (10 angles): mean -0.002398 deg and std 3.172530 deg, which only the
 // population standard deviation reproduces (the sample one gives 3.344 deg).
 TEST(SensorFrameFit, PopulationStdReproducesThePapersTable) {
-  const std::vector<double> paper = {6.4664,  -0.4738, 2.7,     2.6067,  -2.8425,
-                                     2.1147,  -1.4375, -4.0476, -2.0729, -3.0375};
+  const std::vector<double> paper = {6.4664, -0.4738, 2.7, 2.6067, -2.8425, 2.1147, -1.4375, -4.0476, -2.0729, -3.0375};
   const AngleStats st = angle_stats(paper);
   EXPECT_NEAR(st.mean, -0.002398, 1e-5);
   EXPECT_NEAR(st.std, 3.172530, 1e-4);
@@ -234,8 +230,7 @@ TEST(SensorFrameFit, RejectsBadInput) {
 
   FitOptions on_line;  // the tool-side point on the ruler: side unknown
   on_line.tool_side = good[1].position;
-  EXPECT_CONTAINS(error_of<CalibrationError>([&] { (void)fit_sensor_frame(good, on_line); }),
-                  "cannot tell which side");
+  EXPECT_CONTAINS(error_of<CalibrationError>([&] { (void)fit_sensor_frame(good, on_line); }), "cannot tell which side");
 }
 
 // ---- the CSV reader
@@ -255,25 +250,21 @@ TEST(ContactsCsv, ReadsRowsAndRejectsBadOnesWithTheLineNumber) {
     };
   };
   EXPECT_CONTAINS(error_of<CalibrationError>(bad("")), "c.csv: empty");
-  EXPECT_CONTAINS(error_of<CalibrationError>(bad("0.5,0.1,1,2\n")),
-                  "c.csv:1: expected the header line 'x,y,fx,fy'");
+  EXPECT_CONTAINS(error_of<CalibrationError>(bad("0.5,0.1,1,2\n")), "c.csv:1: expected the header line 'x,y,fx,fy'");
   EXPECT_CONTAINS(error_of<CalibrationError>(bad("x,y,fx,fy\n0.5,0.1,1,2\n0.5,0.1,1\n")),
                   "c.csv:3: expected 4 columns (x,y,fx,fy), got 3");
   EXPECT_CONTAINS(error_of<CalibrationError>(bad("x,y,fx,fy\n0.5,0.1,1,2,7\n")),
                   "c.csv:2: expected 4 columns (x,y,fx,fy), got 5");
   EXPECT_CONTAINS(error_of<CalibrationError>(bad("x,y,fx,fy\n0.5,0.1,abc,2\n")),
                   "c.csv:2: column fx: 'abc' is not a number");
-  EXPECT_CONTAINS(error_of<CalibrationError>(bad("x,y,fx,fy\n0.5,,1,2\n")),
-                  "c.csv:2: column y: '' is not a number");
+  EXPECT_CONTAINS(error_of<CalibrationError>(bad("x,y,fx,fy\n0.5,,1,2\n")), "c.csv:2: column y: '' is not a number");
   EXPECT_CONTAINS(error_of<CalibrationError>(bad("x,y,fx,fy\n\n0.5,0.1,1,nan\n")),
                   "c.csv:3: column fy: 'nan' is not a finite number");
   EXPECT_CONTAINS(error_of<CalibrationError>(bad("x,y,fx,fy\ninf,0.1,1,1\n")),
                   "c.csv:2: column x: 'inf' is not a finite number");
-  EXPECT_CONTAINS(error_of<CalibrationError>(bad("x,y,fx,fy\n0.5,0.1,0,0\n")),
-                  "c.csv:2: zero force");
-  EXPECT_CONTAINS(
-      error_of<CalibrationError>([] { (void)read_contacts_csv_file("/nonexistent/c.csv"); }),
-      "/nonexistent/c.csv: cannot open");
+  EXPECT_CONTAINS(error_of<CalibrationError>(bad("x,y,fx,fy\n0.5,0.1,0,0\n")), "c.csv:2: zero force");
+  EXPECT_CONTAINS(error_of<CalibrationError>([] { (void)read_contacts_csv_file("/nonexistent/c.csv"); }),
+                  "/nonexistent/c.csv: cannot open");
 }
 
 TEST(SensorFrameReportFormat, JsonHasTheRequiredKeysFirstAndTextHasTheTable) {
@@ -283,8 +274,8 @@ TEST(SensorFrameReportFormat, JsonHasTheRequiredKeysFirstAndTextHasTheTable) {
   EXPECT_EQ(j.back(), '}');
   EXPECT_EQ(j.find('\n'), std::string::npos);
   EXPECT_EQ(j.rfind("{\"alpha_deg\": ", 0), 0u);
-  for (const char* key : {"\"J\": ", "\"angles_deg\": [", "\"mean_deg\": ", "\"std_deg\": ",
-                          "\"alpha_rad\": ", "\"n\": 4", "\"normal\": ["})
+  for (const char* key : {"\"J\": ", "\"angles_deg\": [",
+                          "\"mean_deg\": ", "\"std_deg\": ", "\"alpha_rad\": ", "\"n\": 4", "\"normal\": ["})
     EXPECT_CONTAINS(j, key);
   const std::string t = to_text(r);
   EXPECT_CONTAINS(t, "from 4 contacts");
@@ -325,9 +316,7 @@ TEST(SensorYawWriter, ChangesOnlyThatLineAndKeepsComments) {
 
   // a second write, and a value longer than the gap before the comment
   write_sensor_yaw(path, -179.123456);
-  EXPECT_DOUBLE_EQ(ConfigNode::load_file(path).section("sensor").number("sensor_yaw_deg",
-                                                                        -180, 180),
-                   -179.123456);
+  EXPECT_DOUBLE_EQ(ConfigNode::load_file(path).section("sensor").number("sensor_yaw_deg", -180, 180), -179.123456);
   EXPECT_EQ(lines_of(read_all(path)).size(), a.size());
 }
 
@@ -339,25 +328,22 @@ TEST(SensorYawWriter, RefusesWhenTheKeyIsNotFoundExactlyOnce) {
       {"sim:\n  sensor_yaw_deg: 3.0\n", "found 0"},                          // no sensor:
       {"sensor:\n  rate_hz: 1000\nsim:\n  sensor_yaw_deg: 1\n", "found 0"},  // not in it
       {"sensor:\n  driver: sim\n  nested:\n    sensor_yaw_deg: 1\n", "found 0"},
-      {"sensor:\n  sensor_yaw_deg: 1\n  sensor_yaw_deg: 2\n", "found 2"},   // twice
+      {"sensor:\n  sensor_yaw_deg: 1\n  sensor_yaw_deg: 2\n", "found 2"},  // twice
       {"sensor:\n  sensor_yaw_deg:\n", "no value"},
       {"sensor: [1, 2\n", "not valid YAML"},
   };
   for (const auto& [text, message] : cases) {
     write_all(path, text);
-    EXPECT_CONTAINS(error_of<ConfigError>([&] { write_sensor_yaw(path, 1.0); }), message)
-        << text;
+    EXPECT_CONTAINS(error_of<ConfigError>([&] { write_sensor_yaw(path, 1.0); }), message) << text;
     EXPECT_EQ(read_all(path), text);
   }
   write_all(path, "sensor:\n  sensor_yaw_deg: 1\n");
   EXPECT_CONTAINS(error_of<ConfigError>([&] { write_sensor_yaw(path, 200.0); }),
                   "sensor.sensor_yaw_deg: expected a number in [-180, 180]");
-  EXPECT_CONTAINS(error_of<ConfigError>(
-                      [&] { write_sensor_yaw(path, std::numeric_limits<double>::quiet_NaN()); }),
+  EXPECT_CONTAINS(error_of<ConfigError>([&] { write_sensor_yaw(path, std::numeric_limits<double>::quiet_NaN()); }),
                   "expected a number in [-180, 180]");
   EXPECT_EQ(read_all(path), "sensor:\n  sensor_yaw_deg: 1\n");
-  EXPECT_CONTAINS(error_of<ConfigError>([&] { write_sensor_yaw(dir.file("none.yaml"), 1.0); }),
-                  "cannot open");
+  EXPECT_CONTAINS(error_of<ConfigError>([&] { write_sensor_yaw(dir.file("none.yaml"), 1.0); }), "cannot open");
   EXPECT_EQ(dir.entries(), 1u);
 }
 
@@ -382,18 +368,20 @@ TEST(SensorYawWriter, AVariantOfABaseGetsTheYawAddedAndTheBaseIsUntouched) {
   EXPECT_DOUBLE_EQ(b.section("sim").number("seed", 0, 100), 8);
   // written twice: the added key is edited in place, not added again
   write_sensor_yaw(dir.file("partial.yaml"), 2.5);
-  EXPECT_DOUBLE_EQ(ConfigNode::load_file(dir.file("partial.yaml")).section("sensor").number("sensor_yaw_deg", -180, 180),
-                   2.5);
+  EXPECT_DOUBLE_EQ(
+      ConfigNode::load_file(dir.file("partial.yaml")).section("sensor").number("sensor_yaw_deg", -180, 180), 2.5);
   EXPECT_EQ(read_all(dir.file("base.yaml")), base_text);
 }
 
 TEST(SensorYawWriter, KeepsCrLfAndAFileWithoutFinalNewline) {
-  const std::string crlf = "# c\r\nsensor:   # the sensor\r\n  sensor_yaw_deg: 0   # yaw\r\n"
-                           "  rate_hz: 1000\r\nrobot:\r\n  l1: 0.45";
+  const std::string crlf =
+      "# c\r\nsensor:   # the sensor\r\n  sensor_yaw_deg: 0   # yaw\r\n"
+      "  rate_hz: 1000\r\nrobot:\r\n  l1: 0.45";
   const std::string out = set_sensor_yaw_in_text(crlf, 1.25, "c.yaml");
   // the new value is longer than the gap before the comment: one space
-  EXPECT_EQ(out, "# c\r\nsensor:   # the sensor\r\n  sensor_yaw_deg: 1.250000 # yaw\r\n"
-                 "  rate_hz: 1000\r\nrobot:\r\n  l1: 0.45");
+  EXPECT_EQ(out,
+            "# c\r\nsensor:   # the sensor\r\n  sensor_yaw_deg: 1.250000 # yaw\r\n"
+            "  rate_hz: 1000\r\nrobot:\r\n  l1: 0.45");
   // it fits: the comment stays in its column
   EXPECT_EQ(set_sensor_yaw_in_text("sensor:\n  sensor_yaw_deg: 0          # yaw\n", -0.5, "c"),
             "sensor:\n  sensor_yaw_deg: -0.500000  # yaw\n");
@@ -408,8 +396,7 @@ struct CliRun {
 
 CliRun run_cli(const TempDir& dir, const std::string& args) {
   const std::string out = dir.file("stdout"), err = dir.file("stderr");
-  const std::string cmd =
-      std::string("'") + CELL_CALIBRATE_BIN + "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const std::string cmd = std::string("'") + CELL_CALIBRATE_BIN + "' " + args + " >'" + out + "' 2>'" + err + "'";
   const int status = std::system(cmd.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -424,8 +411,7 @@ std::string csv_of(const std::vector<Contact>& contacts) {
   std::ostringstream s;
   s << std::setprecision(17) << "x,y,fx,fy\n";
   for (const Contact& c : contacts)
-    s << c.position.x() << "," << c.position.y() << "," << c.force.x() << "," << c.force.y()
-      << "\n";
+    s << c.position.x() << "," << c.position.y() << "," << c.force.x() << "," << c.force.y() << "\n";
   return s.str();
 }
 
@@ -469,14 +455,11 @@ TEST(CellCalibrateCli, JsonReportAndConfigurationWrite) {
   EXPECT_EQ(r.out.front(), '{');
   EXPECT_EQ(r.out.substr(r.out.size() - 2), "}\n");
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '{'), 1);
-  for (const char* key : {"\"alpha_deg\":", "\"J\":", "\"angles_deg\": [", "\"mean_deg\":",
-                          "\"std_deg\":"})
+  for (const char* key : {"\"alpha_deg\":", "\"J\":", "\"angles_deg\": [", "\"mean_deg\":", "\"std_deg\":"})
     EXPECT_CONTAINS(r.out, key);
   const double alpha = std::strtod(r.out.c_str() + r.out.find(':') + 1, nullptr);
   EXPECT_NEAR(alpha, 2.0, 1e-9);
-  EXPECT_NEAR(ConfigNode::load_file(config).section("sensor").number("sensor_yaw_deg", -180,
-                                                                     180),
-              2.0, 1e-6);
+  EXPECT_NEAR(ConfigNode::load_file(config).section("sensor").number("sensor_yaw_deg", -180, 180), 2.0, 1e-6);
 
   const CliRun text = run_cli(dir, "--contacts '" + csv + "'");
   EXPECT_EQ(text.code, 0);

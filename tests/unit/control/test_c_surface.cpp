@@ -68,10 +68,10 @@ const CPart& none() {
   return v;
 }
 
-#define EXPECT_VEC_NEAR(actual, expected, tol)                                           \
-  do {                                                                                   \
-    const CPart a_ = (actual), e_ = (expected);                                          \
-    ASSERT_EQ(a_.size(), e_.size());                                                     \
+#define EXPECT_VEC_NEAR(actual, expected, tol)                                                              \
+  do {                                                                                                      \
+    const CPart a_ = (actual), e_ = (expected);                                                             \
+    ASSERT_EQ(a_.size(), e_.size());                                                                        \
     for (Eigen::Index i_ = 0; i_ < a_.size(); ++i_) EXPECT_NEAR(a_(i_), e_(i_), tol) << "component " << i_; \
   } while (0)
 
@@ -94,8 +94,8 @@ CSurfaceParameters params() {
 }
 
 bool all_finite(const CSurfaceOutput& o) {
-  for (const CPart* v : {&o.velocity, &o.angular_velocity, &o.normal, &o.angular_normal, &o.tangent,
-                         &o.angular_tangent, &o.normal_velocity, &o.angular_normal_velocity})
+  for (const CPart* v : {&o.velocity, &o.angular_velocity, &o.normal, &o.angular_normal, &o.tangent, &o.angular_tangent,
+                         &o.normal_velocity, &o.angular_normal_velocity})
     if (!v->allFinite()) return false;
   return std::isfinite(o.tangential_speed) && std::isfinite(o.angular_tangential_speed) &&
          std::isfinite(o.force_error) && std::isfinite(o.torque_error);
@@ -458,8 +458,8 @@ TEST(InsertionPieces, GoalVelocityUsesTheAngleScale) {
   EXPECT_THROW(goal_velocity({0, 0, 0}, 0.0, 0.1, 5e-3, 1.0, "t"), ParameterError);
 }
 
-Measurement meas(double t, double x, double y, const Eigen::Vector3d& f = Eigen::Vector3d::Zero(),
-                 double theta = 0.0, const Eigen::Vector3d& m = Eigen::Vector3d::Zero()) {
+Measurement meas(double t, double x, double y, const Eigen::Vector3d& f = Eigen::Vector3d::Zero(), double theta = 0.0,
+                 const Eigen::Vector3d& m = Eigen::Vector3d::Zero()) {
   Measurement r;
   r.time = t;
   r.force = f;
@@ -529,13 +529,14 @@ TEST(Phase2Strategies, RegisteredByNameWithTheirParameters) {
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
     EXPECT_STREQ(make_strategy(n, {}, {}, "t")->name(), n);
   }
-  for (const char* p : {"dir_x", "dir_y", "dir_z", "dir_theta", "angle_scale", "speed", "angular_speed", "force",
-                        "torque", "gain", "gain_angular", "contact_force", "release_force", "torque_threshold",
-                        "move_z", "move_theta", "sensor_x", "sensor_y", "sensor_z", "goal_x", "goal_y",
-                        "stop_force", "min_travel", "settle_time", "stall_time", "max_force"})
+  for (const char* p :
+       {"dir_x",      "dir_y",      "dir_z",       "dir_theta",    "angle_scale",   "speed",         "angular_speed",
+        "force",      "torque",     "gain",        "gain_angular", "contact_force", "release_force", "torque_threshold",
+        "move_z",     "move_theta", "sensor_x",    "sensor_y",     "sensor_z",      "goal_x",        "goal_y",
+        "stop_force", "min_travel", "settle_time", "stall_time",   "max_force"})
     EXPECT_TRUE(has_param("c-surface", p)) << p;
-  for (const char* p : {"frame_theta", "select_x", "select_y", "select_theta", "force_x", "force_y", "torque",
-                        "dir_x", "speed", "stop_force"})
+  for (const char* p : {"frame_theta", "select_x", "select_y", "select_theta", "force_x", "force_y", "torque", "dir_x",
+                        "speed", "stop_force"})
     EXPECT_TRUE(has_param("hybrid-fixed", p)) << p;
   for (const char* p : {"axis_angle", "force_lateral", "torque", "gain", "gain_angular", "speed", "dir_x"})
     EXPECT_TRUE(has_param("hybrid-tool", p)) << p;
@@ -564,10 +565,10 @@ TEST(Phase2Strategies, BadParametersAreRejectedNamingThem) {
 // Strategies on hand-made measurements
 
 TEST(CSurfaceStrategy, FreeSpaceFollowsTheGoalDirectionWithZHeld) {
-  auto s = make_strategy("c-surface", {},
-                         {{"dir_x", 0.03}, {"dir_y", 0.04}, {"dir_z", 0.5}, {"dir_theta", 0.5},
-                          {"angle_scale", 0.1}, {"speed", 5e-3}},
-                         "t");
+  auto s = make_strategy(
+      "c-surface", {},
+      {{"dir_x", 0.03}, {"dir_y", 0.04}, {"dir_z", 0.5}, {"dir_theta", 0.5}, {"angle_scale", 0.1}, {"speed", 5e-3}},
+      "t");
   s->start(meas(0, 0.4, 0.1));
   const StepResult r = s->step(meas(0.005, 0.4, 0.1));
   ASSERT_EQ(r.outcome, Outcome::running);
@@ -611,8 +612,8 @@ TEST(CSurfaceStrategy, NonFiniteMeasurementStopsAndFails) {
 }
 
 TEST(HybridFixedStrategy, SelectionMatrixInAFixedFrame) {
-  const NamedValues req = {{"dir_x", 0.8},      {"dir_y", 0.6},   {"select_x", 1}, {"select_y", 0},
-                           {"select_theta", 0}, {"force_x", -5},  {"gain", 1e-3},  {"speed", 5e-3}};
+  const NamedValues req = {{"dir_x", 0.8},      {"dir_y", 0.6},  {"select_x", 1}, {"select_y", 0},
+                           {"select_theta", 0}, {"force_x", -5}, {"gain", 1e-3},  {"speed", 5e-3}};
   auto s = make_strategy("hybrid-fixed", {}, req, "t");
   s->start(meas(0, 0.4, 0.1));
   // x force-controlled: 1e-3 (-2 - (-5)) = 3 mm/s; y position-controlled: 5 * 0.6 mm/s
@@ -731,9 +732,9 @@ TEST(Figure5, CSurfaceBacksOffAlongTheAxisSlidesLaterallyAndReachesTheFront) {
   const Rollout r = run(*s, Scene{}, 30.0);
   EXPECT_EQ(r.outcome, Outcome::succeeded) << r.reason;
   EXPECT_CONTAINS(r.reason, "reached the front");
-  EXPECT_GT(r.final_pose(0), 0.029);       // at the front
-  EXPECT_GT(r.final_pose(1), 0.004);       // inside the channel
-  EXPECT_LT(r.max_force, 2 * 5.0);         // the contact force stayed regulated near F_d
+  EXPECT_GT(r.final_pose(0), 0.029);  // at the front
+  EXPECT_GT(r.final_pose(1), 0.004);  // inside the channel
+  EXPECT_LT(r.max_force, 2 * 5.0);    // the contact force stayed regulated near F_d
   // at the entry face it backed off: Fx is regulated, not growing
   double worst = 0;
   for (double f : r.fx) worst = std::min(worst, f);

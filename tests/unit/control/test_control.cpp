@@ -109,7 +109,8 @@ TEST(StrategyRegistry, EachStrategyIsMadeFromItsDeclaredParametersOnly) {
     EXPECT_GT(std::string(info.summary).size(), 10u);
     NamedValues required;
     for (const auto& spec : info.parameters())
-      if (!spec.optional && std::isnan(spec.fallback)) required.emplace_back(spec.name, spec.lo + 0.6 * (spec.hi - spec.lo));
+      if (!spec.optional && std::isnan(spec.fallback))
+        required.emplace_back(spec.name, spec.lo + 0.6 * (spec.hi - spec.lo));
     try {
       const auto s = make_strategy(info.name, {}, required, "registry test");
       EXPECT_EQ(std::string(s->name()), info.name);
@@ -125,8 +126,9 @@ TEST(StrategyRegistry, EachStrategyIsMadeFromItsDeclaredParametersOnly) {
 }
 
 TEST(Parameters, UnknownNameIsRejectedListingTheAllowedOnes) {
-  std::string msg = parameter_error(
-      [] { Parameters::resolve(test_specs(), {}, {{"goal", 0.2}, {"sped", 0.02}}, "task 7 (test)"); });
+  std::string msg = parameter_error([] {
+    Parameters::resolve(test_specs(), {}, {{"goal", 0.2}, {"sped", 0.02}}, "task 7 (test)");
+  });
   EXPECT_CONTAINS(msg, "task 7 (test)");
   EXPECT_CONTAINS(msg, "'sped'");
   EXPECT_CONTAINS(msg, "speed [0.001, 0.1] m/s, force [1, 500] N, seat_z [-1, 1] m, goal [-1, 1] m");
@@ -140,15 +142,17 @@ TEST(Parameters, UnknownNameIsRejectedListingTheAllowedOnes) {
 TEST(Parameters, OutOfRangeIsRejectedNamingTheParameterAndRange) {
   for (double bad : {600.0, 0.5, -100.0}) {
     SCOPED_TRACE(bad);
-    std::string msg = parameter_error(
-        [&] { Parameters::resolve(test_specs(), {}, {{"goal", 0.2}, {"force", bad}}, "task 2"); });
+    std::string msg = parameter_error([&] {
+      Parameters::resolve(test_specs(), {}, {{"goal", 0.2}, {"force", bad}}, "task 2");
+    });
     EXPECT_CONTAINS(msg, "task 2");
     EXPECT_CONTAINS(msg, "'force'");
     EXPECT_CONTAINS(msg, "[1, 500] N");
     EXPECT_CONTAINS(msg, "out of range");
   }
-  std::string msg =
-      parameter_error([] { Parameters::resolve(test_specs(), {{"speed", 0.5}}, {{"goal", 0.2}}, "task 2"); });
+  std::string msg = parameter_error([] {
+    Parameters::resolve(test_specs(), {{"speed", 0.5}}, {{"goal", 0.2}}, "task 2");
+  });
   EXPECT_CONTAINS(msg, "'speed'");
   EXPECT_CONTAINS(msg, "[0.001, 0.1] m/s");
 }
@@ -156,16 +160,18 @@ TEST(Parameters, OutOfRangeIsRejectedNamingTheParameterAndRange) {
 TEST(Parameters, NonFiniteIsRejectedNamingTheParameterAndRange) {
   for (double bad : {kNan, std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
     SCOPED_TRACE(bad);
-    std::string msg = parameter_error(
-        [&] { Parameters::resolve(test_specs(), {}, {{"goal", 0.2}, {"speed", bad}}, "task 3"); });
+    std::string msg = parameter_error([&] {
+      Parameters::resolve(test_specs(), {}, {{"goal", 0.2}, {"speed", bad}}, "task 3");
+    });
     EXPECT_CONTAINS(msg, "task 3");
     EXPECT_CONTAINS(msg, "'speed'");
     EXPECT_CONTAINS(msg, "not finite");
     EXPECT_CONTAINS(msg, "[0.001, 0.1] m/s");
   }
   // a NaN does not count as "not given" for an optional parameter either
-  std::string msg = parameter_error(
-      [] { Parameters::resolve(test_specs(), {}, {{"goal", 0.2}, {"seat_z", kNan}}, "task 3"); });
+  std::string msg = parameter_error([] {
+    Parameters::resolve(test_specs(), {}, {{"goal", 0.2}, {"seat_z", kNan}}, "task 3");
+  });
   EXPECT_CONTAINS(msg, "'seat_z'");
 }
 
@@ -180,8 +186,9 @@ TEST(Parameters, RequiredMissingIsRejected) {
 
 TEST(Parameters, CheckValidatesConfigurationDefaults) {
   EXPECT_NO_THROW(Parameters::check(test_specs(), {{"speed", 0.02}}, "cell.yaml: force.strategies.test"));
-  std::string msg = parameter_error(
-      [] { Parameters::check(test_specs(), {{"speed", 2.0}}, "cell.yaml: force.strategies.test"); });
+  std::string msg = parameter_error([] {
+    Parameters::check(test_specs(), {{"speed", 2.0}}, "cell.yaml: force.strategies.test");
+  });
   EXPECT_CONTAINS(msg, "cell.yaml: force.strategies.test");
   EXPECT_CONTAINS(msg, "'speed'");
   EXPECT_CONTAINS(msg, "[0.001, 0.1]");
@@ -378,8 +385,8 @@ TEST(ActiveComplianceLaw, LateralReactionMovesAwayFromTheObstacle) {
 }
 
 std::unique_ptr<Strategy> compliance(const NamedValues& request = {}) {
-  NamedValues r = {{"seat_z", 0.04},      {"seat_tolerance", 0.0015}, {"force_z", 100.0},
-                   {"force_tolerance", 10.0}, {"settle_time", 0.2}, {"stall_time", 2.0}};
+  NamedValues r = {{"seat_z", 0.04},          {"seat_tolerance", 0.0015}, {"force_z", 100.0},
+                   {"force_tolerance", 10.0}, {"settle_time", 0.2},       {"stall_time", 2.0}};
   r.insert(r.end(), request.begin(), request.end());
   return make_strategy("active-compliance", {}, r, "task (active-compliance)");
 }
@@ -503,15 +510,16 @@ TEST(MoveStrategy, FailsOnContactForce) {
   auto s = move_to(Pose(0.5, 0.0, 0.0, 0.0), {{"contact_force", 20.0}});
   s->start(at(0, Eigen::Vector3d::Zero()));
   EXPECT_EQ(s->step(at(0.1, Eigen::Vector3d(12, 0, 15), 0.10)).outcome, Outcome::running);  // 19.2 N
-  const StepResult r = s->step(at(0.2, Eigen::Vector3d(12, 0, 17), 0.10));                 // 20.8 N
+  const StepResult r = s->step(at(0.2, Eigen::Vector3d(12, 0, 17), 0.10));                  // 20.8 N
   EXPECT_EQ(r.outcome, Outcome::failed);
   EXPECT_EQ(r.command.kind, CommandKind::stop);
   EXPECT_CONTAINS(r.reason, "contact");
 }
 
 TEST(MoveStrategy, GoalIsRequired) {
-  std::string msg =
-      parameter_error([] { make_strategy("move", {}, {{"x", 0.5}, {"y", 0.0}, {"z", 0.1}}, "task 9 (move)"); });
+  std::string msg = parameter_error([] {
+    make_strategy("move", {}, {{"x", 0.5}, {"y", 0.0}, {"z", 0.1}}, "task 9 (move)");
+  });
   EXPECT_CONTAINS(msg, "task 9 (move)");
   EXPECT_CONTAINS(msg, "'theta'");
   EXPECT_CONTAINS(msg, "required");

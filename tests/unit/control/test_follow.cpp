@@ -21,8 +21,7 @@ std::shared_ptr<const learning::ReferenceTrajectory> straight_line() {
     const double t = 2.5 * i;
     pts.push_back({t, Eigen::Vector4d(0.40 + 0.01 * t, 0.0, 0.06, 0.01 * t)});
   }
-  return std::make_shared<const learning::ReferenceTrajectory>(
-      learning::ReferenceTrajectory::from_control_points(pts));
+  return std::make_shared<const learning::ReferenceTrajectory>(learning::ReferenceTrajectory::from_control_points(pts));
 }
 
 std::unique_ptr<Strategy> make(const NamedValues& params) {
@@ -63,9 +62,9 @@ TEST(FollowStrategy, GuidedFeedsForwardCorrectsAndComplies) {
   // 1 mm behind in x, 2 mm off in y, a 3 N lateral reaction in +y
   const StepResult r = s->step(at(5.0, Eigen::Vector4d(0.449, 0.002, 0.06, 0.05), Eigen::Vector3d(0, 3.0, 0)));
   ASSERT_EQ(r.command.kind, CommandKind::twist);
-  EXPECT_NEAR(r.command.twist(0), 0.01 + 2.0 * 0.001, 1e-6);     // v_ref + k (x_ref - x)
+  EXPECT_NEAR(r.command.twist(0), 0.01 + 2.0 * 0.001, 1e-6);         // v_ref + k (x_ref - x)
   EXPECT_NEAR(r.command.twist(1), 2.0 * -0.002 + 1e-3 * 3.0, 1e-6);  // k (y_ref - y) + k_f Fy
-  EXPECT_NEAR(r.command.twist(3), 0.01, 1e-6);                   // theta rate of the reference
+  EXPECT_NEAR(r.command.twist(3), 0.01, 1e-6);                       // theta rate of the reference
 }
 
 TEST(FollowStrategy, SucceedsAtTheEndOfTheReference) {

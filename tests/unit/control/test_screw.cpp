@@ -57,9 +57,9 @@ TEST(ScrewLaw, LateralLawIsTheCSurfaceNormalRegulationSaturated) {
   p.lateral_force_max = 10.0;
   ScrewLaw law(p);
   const ScrewOutput& o = law.step(Eigen::Vector3d(3.0, -4.0, 6.0), 0.0);  // |Fxy| = 5 N
-  EXPECT_NEAR(o.twist.head<2>().norm(), 0.005, 1e-12);                // k_p |F| = 0.05 clipped at V_d
-  EXPECT_NEAR(o.twist(0) / o.twist(1), -0.75, 1e-12);                  // along N = F / |F|
-  EXPECT_TRUE(law.lateral().output().has(kTangentUndefined));         // zero goal: no tangent
+  EXPECT_NEAR(o.twist.head<2>().norm(), 0.005, 1e-12);                    // k_p |F| = 0.05 clipped at V_d
+  EXPECT_NEAR(o.twist(0) / o.twist(1), -0.75, 1e-12);                     // along N = F / |F|
+  EXPECT_TRUE(law.lateral().output().has(kTangentUndefined));             // zero goal: no tangent
 }
 
 TEST(ScrewLaw, ZSaturatesAndRejectsBadParameters) {
@@ -117,9 +117,7 @@ StepResult run(ScrewStrategy& s, Bench& b, double t_max) {
   return r;
 }
 
-std::unique_ptr<Strategy> make(const NamedValues& request) {
-  return make_strategy("screw", {}, request, "test");
-}
+std::unique_ptr<Strategy> make(const NamedValues& request) { return make_strategy("screw", {}, request, "test"); }
 
 TEST(ScrewStrategy, StopsAtTheRotationLimitAndReportsAngleAndDepth) {
   auto s = make({{"angular_speed", 0.5}});

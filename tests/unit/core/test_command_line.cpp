@@ -41,10 +41,14 @@ Parsed run(std::vector<std::string> words, unsigned shared = kDomainFlag | kProf
     CommandLine cl(a.argc(), a.argv(), shared);
     while (cl.next()) {
       if (cl.shared()) continue;
-      if (cl.is("--count")) p.count = cl.integer(1, 10);
-      else if (cl.is("--gain")) p.gain = cl.number(0, 1);
-      else if (cl.is("--name")) p.name = cl.value();
-      else cl.unknown();
+      if (cl.is("--count"))
+        p.count = cl.integer(1, 10);
+      else if (cl.is("--gain"))
+        p.gain = cl.number(0, 1);
+      else if (cl.is("--name"))
+        p.name = cl.value();
+      else
+        cl.unknown();
     }
     p.shared = cl.shared_args();
   });

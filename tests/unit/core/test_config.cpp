@@ -148,8 +148,7 @@ TEST(ConfigNode, WrongTypeListItemNamesTheItemAndRange) {
 TEST(ConfigNode, NonFiniteNumberIsRejectedNamingFileFieldAndRange) {
   for (const char* value : {".nan", ".inf", "-.inf"}) {
     SCOPED_TRACE(value);
-    ConfigNode m =
-        ConfigNode::parse(std::string("motion:\n  gain: ") + value + "\n", "cell.yaml").section("motion");
+    ConfigNode m = ConfigNode::parse(std::string("motion:\n  gain: ") + value + "\n", "cell.yaml").section("motion");
     // the range is deliberately wide enough to accept +-inf if the check were a plain range check
     std::string msg = config_error([&] { m.number("gain", -1e308, 1e308); });
     EXPECT_CONTAINS(msg, "cell.yaml");
@@ -192,8 +191,7 @@ TEST(ConfigNode, StringNotAllowedListsTheAllowedValues) {
 }
 
 TEST(ConfigNode, FinishRejectsUnknownKeysNamingThemAndTheKnownOnes) {
-  ConfigNode m = ConfigNode::parse("motion:\n  rate_hz: 1000\n  comand_timeout: 0.02\n", "cell.yaml")
-                     .section("motion");
+  ConfigNode m = ConfigNode::parse("motion:\n  rate_hz: 1000\n  comand_timeout: 0.02\n", "cell.yaml").section("motion");
   m.number("rate_hz", 10, 10000);
   m.number_or("command_timeout", 0.02, 0.001, 1);  // absent (misspelt in the file)
   std::string msg = config_error([&] { m.finish(); });
@@ -231,9 +229,7 @@ TEST(ConfigNode, MalformedYamlNamesTheOriginAndLine) {
 
 class ConfigFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = ::testing::TempDir() + "cell_unit_config_" + std::to_string(::getpid()) + "_";
-  }
+  void SetUp() override { dir_ = ::testing::TempDir() + "cell_unit_config_" + std::to_string(::getpid()) + "_"; }
   std::string write(const std::string& name, const std::string& text) {
     std::string path = dir_ + name;
     std::ofstream(path) << text;
@@ -276,10 +272,11 @@ TEST_F(ConfigFile, MissingFileNamesTheFile) {
 std::string name_of(const std::string& path) { return path.substr(path.find_last_of('/') + 1); }
 
 TEST_F(ConfigFile, BaseIsMergedKeyByKeyAndTheVariantWins) {
-  const std::string base = write("base.yaml",
-                                 "sim:\n  scene: phase1.xml\n  seed: 7\n"
-                                 "motion:\n  command_timeout: 0.05\n  workspace:\n    x: [0.2, 0.8]\n    y: [-0.5, 0.5]\n"
-                                 "learn:\n  min_dt: 0.5\n");
+  const std::string base =
+      write("base.yaml",
+            "sim:\n  scene: phase1.xml\n  seed: 7\n"
+            "motion:\n  command_timeout: 0.05\n  workspace:\n    x: [0.2, 0.8]\n    y: [-0.5, 0.5]\n"
+            "learn:\n  min_dt: 0.5\n");
   const std::string variant = write("variant.yaml", "base: " + name_of(base) +
                                                         "\nsim:\n  scene: phase3.xml\n"
                                                         "motion:\n  workspace:\n    x: [0.3, 0.7]\n"
@@ -287,8 +284,8 @@ TEST_F(ConfigFile, BaseIsMergedKeyByKeyAndTheVariantWins) {
   const ConfigNode root = ConfigNode::load_file(variant);
   EXPECT_FALSE(root.has("base")) << "base: is consumed, not a section";
   const ConfigNode sim = root.section("sim");
-  EXPECT_EQ(sim.text("scene"), "phase3.xml");             // the variant's
-  EXPECT_EQ(sim.integer("seed", 0, 100), 7);              // the base's
+  EXPECT_EQ(sim.text("scene"), "phase3.xml");  // the variant's
+  EXPECT_EQ(sim.integer("seed", 0, 100), 7);   // the base's
   const ConfigNode ws = root.section("motion").section("workspace");
   EXPECT_DOUBLE_EQ(ws.number_list("x", 2, 0, 1)[0], 0.3);  // a list replaces the base's whole
   EXPECT_DOUBLE_EQ(ws.number_list("y", 2, -1, 1)[0], -0.5);
@@ -307,8 +304,7 @@ TEST_F(ConfigFile, MessagesAndRelativePathsNameTheFileAValueCameFrom) {
       write("variant2.yaml", "base: " + name_of(base) + "\nmotion:\n  rate_hz: 20000\nsim:\n  scene: phase3.xml\n");
   const ConfigNode root = ConfigNode::load_file(variant);
   const ConfigNode motion = root.section("motion");
-  EXPECT_CONTAINS(config_error([&] { motion.number("command_timeout", 0.001, 1); }),
-                  base + ": motion.command_timeout");
+  EXPECT_CONTAINS(config_error([&] { motion.number("command_timeout", 0.001, 1); }), base + ": motion.command_timeout");
   EXPECT_CONTAINS(config_error([&] { motion.number("rate_hz", 10, 10000); }), variant + ": motion.rate_hz");
   EXPECT_EQ(root.section("sim").file_of("scene"), variant);
   EXPECT_EQ(root.section("sim").file_of("seed"), base);
@@ -331,7 +327,7 @@ TEST_F(ConfigFile, ABaseChainThatLoopsOrAMissingBaseIsAnError) {
   const std::string loop = config_error([&] { ConfigNode::load_file(x); });
   EXPECT_CONTAINS(loop, y + ": base: '");  // the file whose base: closes the loop...
   EXPECT_CONTAINS(loop, "makes a loop");
-  EXPECT_CONTAINS(loop, "y.yaml -> ");     // ... and the chain
+  EXPECT_CONTAINS(loop, "y.yaml -> ");  // ... and the chain
   const std::string lone = write("lone.yaml", "base: nowhere.yaml\nsim:\n  seed: 1\n");
   const std::string missing = config_error([&] { ConfigNode::load_file(lone); });
   EXPECT_CONTAINS(missing, lone + ": base: '");  // the file that names it

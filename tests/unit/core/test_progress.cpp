@@ -44,8 +44,8 @@ TEST(Progress, OffATerminalItWritesPlainLinesAtMostOncePerIntervalAndTheLastOne)
   double now = 100.0;
   std::ostringstream out;
   {
-    Progress p("cell-eval", "trials", 100, Progress::Options{false, false, std::chrono::duration<double>(0.2),
-                                                             std::chrono::duration<double>(10.0)},
+    Progress p("cell-eval", "trials", 100,
+               Progress::Options{false, false, std::chrono::duration<double>(0.2), std::chrono::duration<double>(10.0)},
                out, [&] { return now; });
     for (int i = 0; i < 100; ++i) {
       now += 0.5;  // 50 s in all: a line at the first trial, then every 10 s

@@ -11,8 +11,8 @@ namespace cell::dds {
 namespace {
 
 TEST(Convert, EveryRobotModeAndTaskStateRoundTrips) {
-  for (auto m : {motion::Mode::hold, motion::Mode::twist, motion::Mode::pose, motion::Mode::stopped,
-                 motion::Mode::fault})
+  for (auto m :
+       {motion::Mode::hold, motion::Mode::twist, motion::Mode::pose, motion::Mode::stopped, motion::Mode::fault})
     EXPECT_EQ(from_msg(to_msg(m)), m) << motion::to_string(m);
   for (auto s : {control::TaskState::idle, control::TaskState::running, control::TaskState::succeeded,
                  control::TaskState::failed, control::TaskState::aborted, control::TaskState::rejected})

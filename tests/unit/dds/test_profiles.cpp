@@ -23,9 +23,13 @@ using eprosima::fastrtps::xmlparser::XMLProfileManager;
 namespace {
 
 const std::string kDir = CELL_BUILD_PROFILES_DIR;
-const std::vector<std::string> kGenerated = {
-    "profiles.xml",        "profiles-udp.xml",        "profiles-discovery-server.xml", "profiles-discovery-server-host.xml",
-    "profiles-secure.xml", "profiles-udp-secure.xml", "profiles-unicast-secure.xml"};
+const std::vector<std::string> kGenerated = {"profiles.xml",
+                                             "profiles-udp.xml",
+                                             "profiles-discovery-server.xml",
+                                             "profiles-discovery-server-host.xml",
+                                             "profiles-secure.xml",
+                                             "profiles-udp-secure.xml",
+                                             "profiles-unicast-secure.xml"};
 
 /// profile_name -> the element printed, for each <data_writer> and <data_reader> of a file
 std::map<std::string, std::string> endpoint_profiles(const std::string& path, int* participants = nullptr) {
@@ -111,9 +115,11 @@ TEST(GeneratedProfiles, TheServicesLoadTheGeneratedFileAndFastDdsReadsEndpointsX
   // the names the services ask for are among them
   eprosima::fastrtps::PublisherAttributes w;
   eprosima::fastrtps::SubscriberAttributes r;
-  for (const char* n : {cell::qos::kStreamWriter, cell::qos::kCommandWriter, cell::qos::kRequestWriter, cell::qos::kStatusWriter})
+  for (const char* n :
+       {cell::qos::kStreamWriter, cell::qos::kCommandWriter, cell::qos::kRequestWriter, cell::qos::kStatusWriter})
     EXPECT_EQ(XMLProfileManager::fillPublisherAttributes(n, w), XMLP_ret::XML_OK) << n;
-  for (const char* n : {cell::qos::kStreamReader, cell::qos::kCommandReader, cell::qos::kRequestReader, cell::qos::kStatusReader})
+  for (const char* n :
+       {cell::qos::kStreamReader, cell::qos::kCommandReader, cell::qos::kRequestReader, cell::qos::kStatusReader})
     EXPECT_EQ(XMLProfileManager::fillSubscriberAttributes(n, r), XMLP_ret::XML_OK) << n;
 }
 

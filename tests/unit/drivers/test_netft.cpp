@@ -90,7 +90,8 @@ TEST(NetFtConfig, BadValuesAreRefusedNamingTheKeyAndTheRange) {
   EXPECT_THROW(config_from_config(sensor_section("    counts_per_force: 1\n    counts_per_torque: 1\n")),
                ConfigError);  // no address
   try {
-    config_from_config(sensor_section("    address: ft-sensor.local\n    counts_per_force: 1\n    counts_per_torque: 1\n"));
+    config_from_config(
+        sensor_section("    address: ft-sensor.local\n    counts_per_force: 1\n    counts_per_torque: 1\n"));
     FAIL() << "a host name was accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("sensor.netft.address"), std::string::npos) << e.what();
@@ -111,11 +112,11 @@ TEST(NetFtSequence, CountsGapsDropsDuplicatesAndLateRecordsAndCrossesTheWrap) {
   using V = SequenceTracker::Verdict;
   EXPECT_EQ(t.track(0xfffffffdu), V::first);
   EXPECT_EQ(t.track(0xfffffffeu), V::next);
-  EXPECT_EQ(t.track(0xfffffffeu), V::old);  // a duplicate
+  EXPECT_EQ(t.track(0xfffffffeu), V::old);        // a duplicate
   EXPECT_EQ(t.track(0x00000001u), V::after_gap);  // across the wrap, 0xffffffff and 0 lost
   EXPECT_EQ(t.lost(), 2u);
   EXPECT_EQ(t.sequence(), 0xfffffffdull + 4);  // keeps counting past 2^32
-  EXPECT_EQ(t.track(0x00000000u), V::old);  // arrived after a newer one
+  EXPECT_EQ(t.track(0x00000000u), V::old);     // arrived after a newer one
   EXPECT_EQ(t.track(0x00000002u), V::next);
   EXPECT_EQ(t.lost(), 2u);
 }

@@ -64,8 +64,8 @@ TEST(ScaraKinematics, RoundTripOverTheJointSpaceBothElbows) {
             const Pose p = k.forward(q);
             const IkResult ik = k.inverse(p, q, elbow);
             ASSERT_EQ(ik.status, IkStatus::ok) << "q = " << q.transpose();
-            EXPECT_LT((ik.q - q).cwiseAbs().maxCoeff(), kTol) << "q = " << q.transpose()
-                                                              << " ik = " << ik.q.transpose();
+            EXPECT_LT((ik.q - q).cwiseAbs().maxCoeff(), kTol)
+                << "q = " << q.transpose() << " ik = " << ik.q.transpose();
             EXPECT_LT((k.forward(ik.q) - p).cwiseAbs().maxCoeff(), kTol);
             ++checked;
           }
@@ -96,7 +96,7 @@ TEST(ScaraKinematics, RoundTripOverTheCartesianWorkspaceBothElbows) {
             const Pose back = k.forward(ik.q);
             EXPECT_LT((back.head<3>() - p.head<3>()).cwiseAbs().maxCoeff(), kTol) << "p = " << p.transpose();
             EXPECT_NEAR(wrap(back(3) - p(3)), 0.0, kTol) << "p = " << p.transpose();  // an angle
-            EXPECT_LE(std::abs(ik.q(3) - theta), M_PI + 1e-12);  // the wrist nearest the seed
+            EXPECT_LE(std::abs(ik.q(3) - theta), M_PI + 1e-12);                       // the wrist nearest the seed
             EXPECT_EQ(ik.q(1) > 0, elbow == Elbow::right) << "p = " << p.transpose();
             EXPECT_TRUE(k.within_limits(ik.q));
             ++ok;

@@ -61,14 +61,14 @@ std::vector<RunSample> arc_run(const Arc& arc, std::size_t n = 1001) {
 TEST(ReferenceSelection, PicksExactlyTheQuietSamplesPlusFirstAndLast) {
   std::vector<RunSample> run;
   for (int i = 0; i < 12; ++i) run.push_back(sample(0.1 * i, Eigen::Vector4d::Constant(i)));
-  run[0].force = Eigen::Vector3d(0, 0, 50);   // first: in contact, kept anyway
-  run[3].force = Eigen::Vector3d(2, 0, 0);    // force too large
-  run[4].torque_z = -0.2;                     // torque too large
+  run[0].force = Eigen::Vector3d(0, 0, 50);       // first: in contact, kept anyway
+  run[3].force = Eigen::Vector3d(2, 0, 0);        // force too large
+  run[4].torque_z = -0.2;                         // torque too large
   run[5].force = Eigen::Vector3d(0.6, 0.6, 0.6);  // |F| = 1.04 > 1 though each is small
   run[6].force = Eigen::Vector3d(0.6, 0.6, 0.5);  // |F| = 0.98: quiet
-  run[7].torque_z = 0.05;                     // on the threshold: quiet
-  run[9].force = Eigen::Vector3d(0, 0, -3);   // only Fz large
-  run[11].force = Eigen::Vector3d(30, 0, 0);  // last: assembly done, kept anyway
+  run[7].torque_z = 0.05;                         // on the threshold: quiet
+  run[9].force = Eigen::Vector3d(0, 0, -3);       // only Fz large
+  run[11].force = Eigen::Vector3d(30, 0, 0);      // last: assembly done, kept anyway
   LearningParams p;
   p.force_max = 1.0;
   p.torque_max = 0.05;
@@ -96,21 +96,16 @@ TEST(ReferenceSelection, ThinningKeepsFirstAndLastAndTheMinimumSpacing) {
 TEST(ReferenceSelection, RejectsRunsItCannotUse) {
   using test::error_of;
   LearningParams p;
-  EXPECT_CONTAINS(error_of<LearningError>([&] { (void)select_samples({}, p); }),
-                  "at least 2 samples, the run has 0");
-  EXPECT_CONTAINS(error_of<LearningError>([&] {
-                    (void)learn_reference_trajectory({sample(0, Eigen::Vector4d::Zero())}, p);
-                  }),
-                  "at least 2 samples, the run has 1");
-  std::vector<RunSample> run = {sample(0, Eigen::Vector4d::Zero()),
-                                sample(1, Eigen::Vector4d::Zero()),
+  EXPECT_CONTAINS(error_of<LearningError>([&] { (void)select_samples({}, p); }), "at least 2 samples, the run has 0");
+  EXPECT_CONTAINS(
+      error_of<LearningError>([&] { (void)learn_reference_trajectory({sample(0, Eigen::Vector4d::Zero())}, p); }),
+      "at least 2 samples, the run has 1");
+  std::vector<RunSample> run = {sample(0, Eigen::Vector4d::Zero()), sample(1, Eigen::Vector4d::Zero()),
                                 sample(1, Eigen::Vector4d::Zero())};
-  EXPECT_CONTAINS(error_of<LearningError>([&] { (void)select_samples(run, p); }),
-                  "sample 2: time");
+  EXPECT_CONTAINS(error_of<LearningError>([&] { (void)select_samples(run, p); }), "sample 2: time");
   run[2].t = 2;
   run[1].force.y() = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_CONTAINS(error_of<LearningError>([&] { (void)select_samples(run, p); }),
-                  "sample 1: not finite");
+  EXPECT_CONTAINS(error_of<LearningError>([&] { (void)select_samples(run, p); }), "sample 1: not finite");
   run[1].force.y() = 0;
   p.min_dt = -1;
   EXPECT_CONTAINS(error_of<LearningError>([&] { (void)select_samples(run, p); }), "min_dt");
@@ -162,8 +157,8 @@ TEST(ReferenceTrajectory, PassesThroughItsControlPoints) {
     std::vector<ControlPoint> pts;
     for (std::size_t i = 0; i < n; ++i) {
       const double t = 1.0 + 0.7 * double(i) + 0.1 * double(i * i);  // uneven spacing
-      pts.push_back({t, Eigen::Vector4d(0.5 + 0.03 * std::sin(double(i)), 0.1 * double(i),
-                                        0.05 - 0.001 * double(i), std::cos(double(i)))});
+      pts.push_back({t, Eigen::Vector4d(0.5 + 0.03 * std::sin(double(i)), 0.1 * double(i), 0.05 - 0.001 * double(i),
+                                        std::cos(double(i)))});
     }
     const ReferenceTrajectory r = ReferenceTrajectory::from_control_points(pts);
     EXPECT_EQ(r.degree(), int(std::min<std::size_t>(3, n - 1)));
@@ -205,13 +200,11 @@ TEST(ReferenceTrajectory, RecoversThePhase2ArcAtTheQuietTimes) {
   EXPECT_LT(worst_xy, 1e-5);     // [m]: 10 um, against 3 mm outliers
   EXPECT_LT(worst_theta, 1e-5);  // [rad]
   // in the gaps the outliers left, the curve follows the arc too, not the outliers
-  for (double t : {0.5, 1.5, 4.5, 8.5})
-    EXPECT_LT((r.pose(t) - arc.at(t)).cwiseAbs().maxCoeff(), 1e-4) << t;
+  for (double t : {0.5, 1.5, 4.5, 8.5}) EXPECT_LT((r.pose(t) - arc.at(t)).cwiseAbs().maxCoeff(), 1e-4) << t;
 }
 
 TEST(ReferenceTrajectory, VelocityIsTheTimeDerivativeOfThePose) {
-  const ReferenceTrajectory r =
-      learn_reference_trajectory(arc_run(Arc{}), LearningParams{1.0, 0.05, true, 0.25});
+  const ReferenceTrajectory r = learn_reference_trajectory(arc_run(Arc{}), LearningParams{1.0, 0.05, true, 0.25});
   const double h = 1e-5;
   for (double t : {0.01, 0.7, 2.33, 5.0, 7.77, 9.99}) {
     const Eigen::Vector4d fd = (r.pose(t + h) - r.pose(t - h)) / (2 * h);
@@ -222,8 +215,7 @@ TEST(ReferenceTrajectory, VelocityIsTheTimeDerivativeOfThePose) {
 }
 
 TEST(ReferenceTrajectory, ClampsOutsideItsTimeSpan) {
-  const ReferenceTrajectory r =
-      learn_reference_trajectory(arc_run(Arc{}), LearningParams{1.0, 0.05, true, 0.25});
+  const ReferenceTrajectory r = learn_reference_trajectory(arc_run(Arc{}), LearningParams{1.0, 0.05, true, 0.25});
   EXPECT_EQ(r.pose(-3.0), r.control_points().front().pose);
   EXPECT_EQ(r.pose(11.0), r.control_points().back().pose);
   EXPECT_EQ(r.velocity(-0.001), Eigen::Vector4d::Zero());
@@ -234,8 +226,7 @@ TEST(ReferenceTrajectory, ClampsOutsideItsTimeSpan) {
 // ---- save and load
 
 TEST(ReferenceTrajectoryFile, SaveLoadRoundTrip) {
-  const ReferenceTrajectory r =
-      learn_reference_trajectory(arc_run(Arc{}), LearningParams{1.0, 0.05, true, 0.25});
+  const ReferenceTrajectory r = learn_reference_trajectory(arc_run(Arc{}), LearningParams{1.0, 0.05, true, 0.25});
   std::istringstream in(r.to_text());
   const ReferenceTrajectory back = ReferenceTrajectory::load(in, "ref.csv");
   EXPECT_EQ(back.degree(), r.degree());
@@ -252,16 +243,14 @@ TEST(ReferenceTrajectoryFile, SaveLoadRoundTrip) {
   }
 
   // through a file, written atomically
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("cell-learn-" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("cell-learn-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "ref.csv").string();
   r.save_file(path);
   r.save_file(path);  // over an existing one
   EXPECT_EQ(ReferenceTrajectory::load_file(path).to_text(), r.to_text());
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
-                          std::filesystem::directory_iterator()),
-            1);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
   std::filesystem::remove_all(dir);
 }
 
@@ -295,11 +284,9 @@ TEST(ReferenceTrajectoryFile, RejectsBadFilesWithTheLineNumber) {
       {"degree,1\nspan,0,1\n", "ref.csv: truncated"},
       {"", "ref.csv: truncated: no 'degree' line"},
   };
-  for (const auto& [text, message] : cases)
-    EXPECT_CONTAINS(error_of<LearningError>(load(text)), message) << text;
-  EXPECT_CONTAINS(
-      error_of<LearningError>([] { (void)ReferenceTrajectory::load_file("/nonexistent/r.csv"); }),
-      "cannot open");
+  for (const auto& [text, message] : cases) EXPECT_CONTAINS(error_of<LearningError>(load(text)), message) << text;
+  EXPECT_CONTAINS(error_of<LearningError>([] { (void)ReferenceTrajectory::load_file("/nonexistent/r.csv"); }),
+                  "cannot open");
 }
 
 TEST(ReferenceTrajectory, FromControlPointsRejectsBadPoints) {
@@ -319,9 +306,7 @@ TEST(ReferenceTrajectory, FromControlPointsRejectsBadPoints) {
                   "allowed 1..1");
   std::vector<ControlPoint> many(kMaxControlPoints + 1);
   for (std::size_t i = 0; i < many.size(); ++i) many[i].t = double(i);
-  EXPECT_CONTAINS(error_of<LearningError>([&] {
-                    (void)ReferenceTrajectory::from_control_points(many);
-                  }),
+  EXPECT_CONTAINS(error_of<LearningError>([&] { (void)ReferenceTrajectory::from_control_points(many); }),
                   "raise min_dt");
 }
 
@@ -331,8 +316,8 @@ TEST(ReferenceTrajectory, FromControlPointsRejectsBadPoints) {
 // A servo tick late by most of a period and the next one on time give samples well under
 // 0.1 ms apart: the recording keeps them apart, so a run with such a pair can be learnt from.
 TEST(RunRecording, KeepsSamplesMicrosecondsApartInTimeOrder) {
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("run-recording-" + std::to_string(getpid()) + ".csv")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("run-recording-" + std::to_string(getpid()) + ".csv")).string();
   {
     cell::learning::RunRecorder rec(path, "test run");
     const double times[] = {0.0, 0.001, 0.00195, 0.002, 0.003};  // 0.00195 and 0.002: 50 us apart

@@ -71,11 +71,21 @@ std::string json_string(const std::string& s) {
   for (const char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (c < 0x20) {
           char buf[8];
@@ -152,14 +162,15 @@ bool write_expected(const std::string& path, const std::string& mcap, const Plan
   std::map<uint16_t, uint64_t> counts;
   for (const auto& c : p.channels) counts[c.id] = 0;
   for (const auto& m : p.messages) ++counts[m.channel_id];
-  std::fprintf(f, "{\n\"file\": %s,\n\"complete\": %s,\n\"profile\": %s,\n\"library\": %s,\n", json_string(mcap).c_str(),
-               complete ? "true" : "false", json_string(p.options.profile).c_str(),
+  std::fprintf(f, "{\n\"file\": %s,\n\"complete\": %s,\n\"profile\": %s,\n\"library\": %s,\n",
+               json_string(mcap).c_str(), complete ? "true" : "false", json_string(p.options.profile).c_str(),
                json_string(p.options.library).c_str());
   std::fprintf(f, "\"schemas\": [\n");
   for (size_t i = 0; i < p.schemas.size(); ++i) {
     const auto& s = p.schemas[i];
-    std::fprintf(f, "  {\"id\": %u, \"name\": %s, \"encoding\": %s, \"data\": %s}%s\n", s.id, json_string(s.name).c_str(),
-                 json_string(s.encoding).c_str(), json_string(s.data).c_str(), i + 1 < p.schemas.size() ? "," : "");
+    std::fprintf(f, "  {\"id\": %u, \"name\": %s, \"encoding\": %s, \"data\": %s}%s\n", s.id,
+                 json_string(s.name).c_str(), json_string(s.encoding).c_str(), json_string(s.data).c_str(),
+                 i + 1 < p.schemas.size() ? "," : "");
   }
   std::fprintf(f, "],\n\"channels\": [\n");
   for (size_t i = 0; i < p.channels.size(); ++i) {
@@ -241,8 +252,9 @@ int main(int argc, char** argv) {
       size = now;
       if (++chunks < kill_after) continue;
       if (!write_expected(expected, out, plan, false, kill_after, i + 1)) return 1;
-      std::printf("mcap_fixture_writer: %s: killed after chunk %ld: %zu of %zu messages in complete chunks, %llu bytes\n",
-                  out.c_str(), chunks, i + 1, plan.messages.size(), static_cast<unsigned long long>(size));
+      std::printf(
+          "mcap_fixture_writer: %s: killed after chunk %ld: %zu of %zu messages in complete chunks, %llu bytes\n",
+          out.c_str(), chunks, i + 1, plan.messages.size(), static_cast<unsigned long long>(size));
       std::fflush(stdout);
       std::raise(SIGKILL);  // no close(): the open chunk, the summary and the footer are lost
     }

@@ -76,8 +76,8 @@ bool same(const Message& a, const Message& b) {
     return ::testing::AssertionFailure() << got.size() << " messages, expected " << want.size();
   for (size_t i = 0; i < got.size(); ++i)
     if (!same(got[i], want[i]))
-      return ::testing::AssertionFailure() << "message " << i << " is " << describe(got[i]) << ", expected "
-                                           << describe(want[i]);
+      return ::testing::AssertionFailure()
+             << "message " << i << " is " << describe(got[i]) << ", expected " << describe(want[i]);
   return ::testing::AssertionSuccess();
 }
 
@@ -274,8 +274,8 @@ TEST(McapChunks, ASmallChunkSizeGivesManyChunksEachFollowedByItsMessageIndexes) 
   EXPECT_EQ(records[i].opcode, 0x0F) << "Data End after the last chunk's message indexes";
   const auto statistics = of(records, 0x0B);
   ASSERT_EQ(statistics.size(), 1u);
-  EXPECT_EQ(le(b, statistics[0].content, 8), written.size());             // message_count
-  EXPECT_EQ(le(b, statistics[0].content + 22, 4), chunks.size());          // chunk_count
+  EXPECT_EQ(le(b, statistics[0].content, 8), written.size());      // message_count
+  EXPECT_EQ(le(b, statistics[0].content + 22, 4), chunks.size());  // chunk_count
   EXPECT_EQ(of(records, 0x08).size(), chunks.size()) << "a Chunk Index per chunk";
 }
 
@@ -338,8 +338,8 @@ TEST(McapChunks, LogTimesGoingBackwardsAreKeptAndTheChunkSpansTheirMinimumAndMax
   EXPECT_EQ(indexed_times, (std::vector<uint64_t>{1 * kSecond, 3 * kSecond, 5 * kSecond, 5 * kSecond + kSecond / 2}));
   const auto statistics = of(records, 0x0B);
   ASSERT_EQ(statistics.size(), 1u);
-  EXPECT_EQ(le(b, statistics[0].content + 26, 8), 1 * kSecond);                   // message_start_time
-  EXPECT_EQ(le(b, statistics[0].content + 34, 8), 5 * kSecond + kSecond / 2);     // message_end_time
+  EXPECT_EQ(le(b, statistics[0].content + 26, 8), 1 * kSecond);                // message_start_time
+  EXPECT_EQ(le(b, statistics[0].content + 34, 8), 5 * kSecond + kSecond / 2);  // message_end_time
 }
 
 TEST(McapLayout, EachChunkCarriesTheSchemasAndChannelsNoEarlierChunkCarriedBeforeTheirFirstMessage) {

@@ -37,8 +37,9 @@ struct LoopRun {
 /// cell-motion's loop against `arrivals` (sorted), until `end_ns`: it waits until the newest
 /// waiting command is due, or a newer one arrives, or the window closes; `late_by(n)` is how
 /// late the loop wakes for cycle n (the machine's wake-up jitter).
-LoopRun run_loop(CyclePacer& pacer, const std::vector<int64_t>& arrivals, int64_t end_ns,
-                 const std::function<int64_t(size_t)>& late_by = [](size_t) { return int64_t(0); }) {
+LoopRun run_loop(
+    CyclePacer& pacer, const std::vector<int64_t>& arrivals, int64_t end_ns,
+    const std::function<int64_t(size_t)>& late_by = [](size_t) { return int64_t(0); }) {
   LoopRun r;
   r.applied_at.assign(arrivals.size(), -1);
   size_t next = 0;  // the first command not applied yet
@@ -139,8 +140,8 @@ TEST(CyclePacer, AnEarlyCommandWaitsForItsWindowAndALateOneForTheNext) {
   CyclePacer pacer(c, 0);
   std::vector<int64_t> a;
   for (int k = 0; k < 200; ++k) a.push_back(2 * kMs + k * kMs);  // locks the grid at 2 ms + k ms
-  a.push_back(202 * kMs - 400 * kUs);  // 400 us early for slot 202 ms
-  a.push_back(203 * kMs + 450 * kUs);  // 450 us late for slot 203 ms
+  a.push_back(202 * kMs - 400 * kUs);                            // 400 us early for slot 202 ms
+  a.push_back(203 * kMs + 450 * kUs);                            // 450 us late for slot 203 ms
   for (int k = 204; k < 210; ++k) a.push_back(k * kMs);
   const LoopRun r = run_loop(pacer, a, 212 * kMs);
   // (each command off its slot moves the grid by the slew, 2 us: hence the tolerances)
@@ -163,7 +164,7 @@ TEST(CyclePacer, WithTheDefaultWindowsALateCommandGoesWithTheNextSlotsOwn) {
   CyclePacer pacer(CyclePacerConfig{}, 0);
   std::vector<int64_t> a;
   for (int k = 0; k < 200; ++k) a.push_back(2 * kMs + k * kMs);  // locks the grid at 2 ms + k ms
-  a.push_back(202 * kMs + 600 * kUs);  // 0.6 ms after slot 202: missed its window
+  a.push_back(202 * kMs + 600 * kUs);                            // 0.6 ms after slot 202: missed its window
   for (int k = 203; k < 210; ++k) a.push_back(k * kMs);
   const LoopRun r = run_loop(pacer, a, 212 * kMs);
   EXPECT_EQ(r.applied_at[200], a[201]) << "applied with slot 203's own command, at its arrival";
@@ -249,9 +250,9 @@ TEST(CyclePacer, ConfigurationNamesABadWindow) {
   EXPECT_EQ(c.early_ns, 50 * kUs);
   EXPECT_EQ(c.late_ns, 500 * kUs);
   EXPECT_DOUBLE_EQ(c.lock_quantile, 0.5);
-  EXPECT_CONTAINS(test::error_of<ConfigError>(
-                      [&] { cycle_pacer_config_from_config(motion("  phase_lock_quantile: 1\n"), 0.001); }),
-                  "motion.phase_lock_quantile");
+  EXPECT_CONTAINS(
+      test::error_of<ConfigError>([&] { cycle_pacer_config_from_config(motion("  phase_lock_quantile: 1\n"), 0.001); }),
+      "motion.phase_lock_quantile");
   const std::string e = test::error_of<ConfigError>(
       [&] { cycle_pacer_config_from_config(motion("  phase_window_late: 0.0006\n"), 0.001); });
   EXPECT_CONTAINS(e, "motion.phase_window_late");

@@ -258,10 +258,14 @@ TEST_F(ServoTest, NonFiniteCommandIsRejectedAndStops) {
       SetPoint sp = s.cycle(now_);
       ASSERT_EQ(s.mode(), Mode::twist);
       ServoCommand c = kind == 0 ? twist(Eigen::Vector4d(0.01, 0, 0, 0)) : pose(kHome + Pose(0.01, 0, 0, 0));
-      if (field < 4) c.twist(field) = kNan;
-      else if (field < 8) c.pose(field - 4) = kNan;
-      else if (field == 8) c.linear_speed = kNan;
-      else c.angular_speed = kNan;
+      if (field < 4)
+        c.twist(field) = kNan;
+      else if (field < 8)
+        c.pose(field - 4) = kNan;
+      else if (field == 8)
+        c.linear_speed = kNan;
+      else
+        c.angular_speed = kNan;
       const Joints measured = q0 + Joints(1e-5, 0, 0, 0);
       s.on_joint_state(measured, Joints::Zero(), now_ + kMs);
       EXPECT_FALSE(s.on_command(c, now_ + kMs));
@@ -369,8 +373,10 @@ TEST_F(ServoTest, PoseTargetOutsideTheWorkspaceIsRejected) {
     Pose p;
     const char* what;
   };
-  const Case cases[] = {{Pose(0.5, 0.0, 0.26, 0.0), "z"},   {Pose(0.5, 0.0, 0.02, 0.0), "z"},
-                        {Pose(0.5, 0.51, 0.1, 0.0), "y"},   {Pose(0.7, 0.45, 0.1, 0.0), "radius"},
+  const Case cases[] = {{Pose(0.5, 0.0, 0.26, 0.0), "z"},
+                        {Pose(0.5, 0.0, 0.02, 0.0), "z"},
+                        {Pose(0.5, 0.51, 0.1, 0.0), "y"},
+                        {Pose(0.7, 0.45, 0.1, 0.0), "radius"},
                         {Pose(0.19, 0.3, 0.1, 0.0), "x"}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);

@@ -219,7 +219,10 @@ TEST(WrenchPipeline, NonFiniteReadingsAreInvalidAndDoNotCorruptTheFilter) {
       Reading broken = r;
       const int ch = i % 6;
       const double value = (i % 2) ? kNan : std::numeric_limits<double>::infinity();
-      if (ch < 3) broken.force(ch) = value; else broken.torque(ch - 3) = value;
+      if (ch < 3)
+        broken.force(ch) = value;
+      else
+        broken.torque(ch - 3) = value;
       const Processed out = with_nan.process(broken);
       EXPECT_FALSE(out.valid) << i;
       EXPECT_TRUE(out.wrench.force.allFinite());

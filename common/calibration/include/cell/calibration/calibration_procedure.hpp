@@ -89,8 +89,7 @@ class ProbingCell {
   virtual Outcome move(const Eigen::Vector4d& pose, double speed) = 0;
   /// Guarded move along the horizontal unit `axis` at `speed` [m/s] until the force
   /// opposing the motion reaches `force` [N]; fails after `max_travel` [m] without it.
-  virtual Outcome guarded(const Eigen::Vector2d& axis, double speed, double force,
-                          double max_travel) = 0;
+  virtual Outcome guarded(const Eigen::Vector2d& axis, double speed, double force, double max_travel) = 0;
   /// Holds still for `seconds` and averages the measured pose and the published force.
   virtual Hold hold(double seconds) = 0;
   /// [rad] The yaw β cell-sensor applies to the force it publishes.
@@ -99,23 +98,23 @@ class ProbingCell {
 
 /// The procedure's parameters (the `calibration` section of the cell's YAML).
 struct ProcedureOptions {
-  Eigen::Vector2d ruler_point{0.545, 0.0};  ///< [m] a point on the ruler's face, roughly
-  double ruler_direction = 0.0;             ///< [rad] of the ruler's long axis from x, roughly
+  Eigen::Vector2d ruler_point{0.545, 0.0};              ///< [m] a point on the ruler's face, roughly
+  double ruler_direction = 0.0;                         ///< [rad] of the ruler's long axis from x, roughly
   Eigen::Vector2d tool_side = Eigen::Vector2d::Zero();  ///< [m] a point on the robot's side
-  int points = 10;                  ///< contacts per pass, >= 3
-  double span = 0.20;               ///< [m] along the ruler, centred on ruler_point
-  double contact_z = 0.02;          ///< [m] TCP height while probing
-  double theta = 0.0;               ///< [rad] tool rotation while probing
-  double standoff = 0.02;           ///< [m] approach pose to the line, robot side
-  double approach_speed = 0.05;     ///< [m/s] free moves
-  double guarded_speed = 0.005;     ///< [m/s] toward the ruler
-  double contact_force = 4.0;       ///< [N] threshold that means contact
-  double max_travel = 0.04;         ///< [m] guarded travel without contact that fails
-  double hold_time = 0.3;           ///< [s] averaging at each contact
-  double backoff = 0.01;            ///< [m] back along the approach axis after a contact
-  int passes = 2;                   ///< 1 or 2, see the file comment
-  double slide = 0.005;             ///< [m] slide along the ruler at each contact, 0: none
-  double max_aspect = 0.5;          ///< FitOptions::max_aspect
+  int points = 10;                                      ///< contacts per pass, >= 3
+  double span = 0.20;                                   ///< [m] along the ruler, centred on ruler_point
+  double contact_z = 0.02;                              ///< [m] TCP height while probing
+  double theta = 0.0;                                   ///< [rad] tool rotation while probing
+  double standoff = 0.02;                               ///< [m] approach pose to the line, robot side
+  double approach_speed = 0.05;                         ///< [m/s] free moves
+  double guarded_speed = 0.005;                         ///< [m/s] toward the ruler
+  double contact_force = 4.0;                           ///< [N] threshold that means contact
+  double max_travel = 0.04;                             ///< [m] guarded travel without contact that fails
+  double hold_time = 0.3;                               ///< [s] averaging at each contact
+  double backoff = 0.01;                                ///< [m] back along the approach axis after a contact
+  int passes = 2;                                       ///< 1 or 2, see the file comment
+  double slide = 0.005;                                 ///< [m] slide along the ruler at each contact, 0: none
+  double max_aspect = 0.5;                              ///< FitOptions::max_aspect
 };
 
 /// Reads the `calibration` section (keys as the fields, angles in degrees:
@@ -128,21 +127,21 @@ void validate(const ProcedureOptions& options);
 
 /// One contact as recorded.
 struct ProbeRecord {
-  int pass = 0;                                         ///< 1-based
-  int point = 0;                                        ///< 1-based along the ruler
-  Eigen::Vector2d axis = Eigen::Vector2d::Zero();       ///< approach direction, robot frame
-  Eigen::Vector2d position = Eigen::Vector2d::Zero();   ///< [m] TCP at contact, robot frame
+  int pass = 0;                                            ///< 1-based
+  int point = 0;                                           ///< 1-based along the ruler
+  Eigen::Vector2d axis = Eigen::Vector2d::Zero();          ///< approach direction, robot frame
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();      ///< [m] TCP at contact, robot frame
   Eigen::Vector3d force_wire = Eigen::Vector3d::Zero();    ///< [N] as published (yaw β)
   Eigen::Vector2d force_sensor = Eigen::Vector2d::Zero();  ///< [N] R(−β) F_wire, x and y
-  double friction_angle_deg = 0.0;  ///< [deg] half the angle between the two slides' forces
+  double friction_angle_deg = 0.0;                         ///< [deg] half the angle between the two slides' forces
 };
 
 struct ProcedureResult {
-  SensorFrameReport report;              ///< the fit of the last pass: the result
-  std::vector<SensorFrameReport> passes; ///< one fit per pass (the last = report)
-  std::vector<Contact> contacts;         ///< the last pass's contacts (sensor-frame forces)
-  std::vector<ProbeRecord> probes;       ///< every contact of every pass, in order
-  double configured_yaw_deg = 0.0;       ///< [deg] β the cell ran with
+  SensorFrameReport report;               ///< the fit of the last pass: the result
+  std::vector<SensorFrameReport> passes;  ///< one fit per pass (the last = report)
+  std::vector<Contact> contacts;          ///< the last pass's contacts (sensor-frame forces)
+  std::vector<ProbeRecord> probes;        ///< every contact of every pass, in order
+  double configured_yaw_deg = 0.0;        ///< [deg] β the cell ran with
 };
 
 /// Runs the procedure on `cell`; `progress` (if given, of passes × points contacts) advances at
@@ -160,8 +159,7 @@ class InProcessProbingCell : public ProbingCell {
  public:
   explicit InProcessProbingCell(evaluation::InProcessCell& cell) : cell_(cell) {}
   Outcome move(const Eigen::Vector4d& pose, double speed) override;
-  Outcome guarded(const Eigen::Vector2d& axis, double speed, double force,
-                  double max_travel) override;
+  Outcome guarded(const Eigen::Vector2d& axis, double speed, double force, double max_travel) override;
   Hold hold(double seconds) override;
   double configured_sensor_yaw() const override;
 

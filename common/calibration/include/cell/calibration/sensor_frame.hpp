@@ -60,25 +60,24 @@ struct FitOptions {
 };
 
 struct SensorFrameReport {
-  std::size_t n = 0;                                    ///< number of contacts
-  double alpha_rad = 0.0;                               ///< [rad] in (−π, π]
-  double alpha_deg = 0.0;                               ///< [deg]
-  double J = 0.0;                                       ///< criterion at α, dimensionless
-  Eigen::Vector2d normal = Eigen::Vector2d::Zero();     ///< unit normal N, robot frame
-  Eigen::Vector2d line_point = Eigen::Vector2d::Zero(); ///< [m] centroid of the contacts
+  std::size_t n = 0;                                         ///< number of contacts
+  double alpha_rad = 0.0;                                    ///< [rad] in (−π, π]
+  double alpha_deg = 0.0;                                    ///< [deg]
+  double J = 0.0;                                            ///< criterion at α, dimensionless
+  Eigen::Vector2d normal = Eigen::Vector2d::Zero();          ///< unit normal N, robot frame
+  Eigen::Vector2d line_point = Eigen::Vector2d::Zero();      ///< [m] centroid of the contacts
   Eigen::Vector2d line_direction = Eigen::Vector2d::Zero();  ///< unit direction of the ruler
-  double line_rms = 0.0;         ///< [m] rms distance of the contacts to the fitted line
-  std::vector<double> angles_deg;  ///< [deg] signed angle from N to R(α)F_i, per contact
-  double mean_deg = 0.0;           ///< [deg] mean of angles_deg
-  double std_deg = 0.0;            ///< [deg] population standard deviation of angles_deg
+  double line_rms = 0.0;                                     ///< [m] rms distance of the contacts to the fitted line
+  std::vector<double> angles_deg;                            ///< [deg] signed angle from N to R(α)F_i, per contact
+  double mean_deg = 0.0;                                     ///< [deg] mean of angles_deg
+  double std_deg = 0.0;                                      ///< [deg] population standard deviation of angles_deg
 };
 
 /// Fits the sensor frame's rotation to the contacts.
 /// @throw CalibrationError fewer than 3 contacts, a non-finite position, a zero or
 ///        non-finite force, contacts all at one point or not along a line, a ruler through
 ///        options.tool_side.
-SensorFrameReport fit_sensor_frame(const std::vector<Contact>& contacts,
-                                   const FitOptions& options = {});
+SensorFrameReport fit_sensor_frame(const std::vector<Contact>& contacts, const FitOptions& options = {});
 
 /// Mean and population standard deviation [same unit as the input]; {0, 0} for none.
 struct AngleStats {
@@ -117,7 +116,6 @@ void write_sensor_yaw(const std::string& config_path, double alpha_deg);
 
 /// The text edit behind write_sensor_yaw (no I/O). `origin` names the file in messages.
 /// @throw cell::ConfigError as write_sensor_yaw.
-std::string set_sensor_yaw_in_text(const std::string& yaml_text, double alpha_deg,
-                                   const std::string& origin);
+std::string set_sensor_yaw_in_text(const std::string& yaml_text, double alpha_deg, const std::string& origin);
 
 }  // namespace cell::calibration

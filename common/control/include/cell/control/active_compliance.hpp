@@ -13,9 +13,9 @@ namespace cell::control {
 /// reads +Fz; F_desired = (0, 0, +force_z) drives the tool down until it pushes with
 /// force_z, and a lateral reaction moves the tool away from the obstacle.
 struct ActiveComplianceLaw {
-  Eigen::Vector3d desired{0, 0, 100.0};          ///< [N]
-  Eigen::Vector3d gain{2e-3, 2e-3, 1e-4};        ///< [m/s/N] per axis
-  double max_speed = 0.01;                        ///< [m/s] per axis
+  Eigen::Vector3d desired{0, 0, 100.0};    ///< [N]
+  Eigen::Vector3d gain{2e-3, 2e-3, 1e-4};  ///< [m/s/N] per axis
+  double max_speed = 0.01;                 ///< [m/s] per axis
   Eigen::Vector4d velocity(const Eigen::Vector3d& f) const {
     Eigen::Vector4d v = Eigen::Vector4d::Zero();
     for (int i = 0; i < 3; ++i) {

@@ -38,49 +38,49 @@ using CPart = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 3, 1>;
 
 /// Parameters of equations 1 to 8. All finite; checked by CSurfaceLaw (throws).
 struct CSurfaceParameters {
-  double speed = 0.005;            ///< V_d [m/s], magnitude of Xdot (eqs. 2, 5)
-  double angular_speed = 0.2;      ///< omega_m [rad/s], magnitude of Omegadot (eqs. 3, 6)
-  double force = 5.0;              ///< F_d [N], desired |F^X| (eq. 2)
-  double torque = 0.0;             ///< M_d [N*m], desired |F^Omega| (eq. 3)
-  double gain = 1e-3;              ///< k_p^X [m/s/N] (eq. 2)
-  double gain_angular = 0.5;       ///< k_p^Omega [rad/s/(N*m)] (eq. 3)
-  double contact_force = 1.0;      ///< [N] |F^X| at or above this: contact found
-  double release_force = 0.5;      ///< [N] |F^X| below this: contact lost (0 < release <= contact)
-  double torque_threshold = 0.02;  ///< [N*m] |F^Omega| below this: N_Omega undefined
+  double speed = 0.005;              ///< V_d [m/s], magnitude of Xdot (eqs. 2, 5)
+  double angular_speed = 0.2;        ///< omega_m [rad/s], magnitude of Omegadot (eqs. 3, 6)
+  double force = 5.0;                ///< F_d [N], desired |F^X| (eq. 2)
+  double torque = 0.0;               ///< M_d [N*m], desired |F^Omega| (eq. 3)
+  double gain = 1e-3;                ///< k_p^X [m/s/N] (eq. 2)
+  double gain_angular = 0.5;         ///< k_p^Omega [rad/s/(N*m)] (eq. 3)
+  double contact_force = 1.0;        ///< [N] |F^X| at or above this: contact found
+  double release_force = 0.5;        ///< [N] |F^X| below this: contact lost (0 < release <= contact)
+  double torque_threshold = 0.02;    ///< [N*m] |F^Omega| below this: N_Omega undefined
   double parallel_tolerance = 0.02;  ///< [-] sin(angle(goal, N)) below this: T undefined
-  double normal_smoothing = 0.0;   ///< [-] in [0, 1): low-pass on N_X per step, 0 = exactly eq. 1
+  double normal_smoothing = 0.0;     ///< [-] in [0, 1): low-pass on N_X per step, 0 = exactly eq. 1
 };
 
 /// Which cases applied in a step (bits of CSurfaceOutput::cases).
 enum CSurfaceCase : uint32_t {
-  kFreeSpace = 1u << 0,               ///< not in contact: eq. 8 (Xdot = Xdot_i, Omegadot = Omegadot_i)
-  kTangentUndefined = 1u << 1,        ///< goal's X part ~ parallel to N_X (or zero): T_X = 0
-  kAngularTangentUndefined = 1u << 2, ///< goal's Omega part ~ parallel to N_Omega (or zero): T_Omega = 0
-  kNoTorque = 1u << 3,                ///< |F^Omega| < torque_threshold: N_Omega = 0, Omegadot_N = 0
-  kNormalSaturated = 1u << 4,         ///< |Xdot_N| clipped at V_d: tangential speed exactly 0
-  kAngularSaturated = 1u << 5,        ///< |Omegadot_N| clipped at omega_m: angular tangential speed 0
-  kNormalJump = 1u << 6,              ///< N_X turned by more than 30 deg since the last step
-                                      ///< (a new contact or an edge)
-  kInvalidInput = 1u << 7,            ///< non-finite input or wrong size: zero velocity, state kept
+  kFreeSpace = 1u << 0,                ///< not in contact: eq. 8 (Xdot = Xdot_i, Omegadot = Omegadot_i)
+  kTangentUndefined = 1u << 1,         ///< goal's X part ~ parallel to N_X (or zero): T_X = 0
+  kAngularTangentUndefined = 1u << 2,  ///< goal's Omega part ~ parallel to N_Omega (or zero): T_Omega = 0
+  kNoTorque = 1u << 3,                 ///< |F^Omega| < torque_threshold: N_Omega = 0, Omegadot_N = 0
+  kNormalSaturated = 1u << 4,          ///< |Xdot_N| clipped at V_d: tangential speed exactly 0
+  kAngularSaturated = 1u << 5,         ///< |Omegadot_N| clipped at omega_m: angular tangential speed 0
+  kNormalJump = 1u << 6,               ///< N_X turned by more than 30 deg since the last step
+                                       ///< (a new contact or an edge)
+  kInvalidInput = 1u << 7,             ///< non-finite input or wrong size: zero velocity, state kept
 };
 
 /// Everything one step computed, for the command and for a user watching it decide.
 /// In free space N, T and the normal velocities are zero; the force errors are always set.
 struct CSurfaceOutput {
-  CPart velocity;                 ///< Xdot [m/s] (eq. 7 or 8)
-  CPart angular_velocity;         ///< Omegadot [rad/s]
-  CPart normal;                   ///< N_X (eq. 1, possibly smoothed)
-  CPart angular_normal;           ///< N_Omega (eq. 1), zero under kNoTorque
-  CPart tangent;                  ///< T_X (eq. 4), unit or zero
-  CPart angular_tangent;          ///< T_Omega (eq. 4), unit or zero
-  CPart normal_velocity;          ///< Xdot_N (eq. 2)
-  CPart angular_normal_velocity;  ///< Omegadot_N (eq. 3)
+  CPart velocity;                         ///< Xdot [m/s] (eq. 7 or 8)
+  CPart angular_velocity;                 ///< Omegadot [rad/s]
+  CPart normal;                           ///< N_X (eq. 1, possibly smoothed)
+  CPart angular_normal;                   ///< N_Omega (eq. 1), zero under kNoTorque
+  CPart tangent;                          ///< T_X (eq. 4), unit or zero
+  CPart angular_tangent;                  ///< T_Omega (eq. 4), unit or zero
+  CPart normal_velocity;                  ///< Xdot_N (eq. 2)
+  CPart angular_normal_velocity;          ///< Omegadot_N (eq. 3)
   double tangential_speed = 0.0;          ///< sqrt(V_d^2 - |Xdot_N|^2) (eq. 5) [m/s]
   double angular_tangential_speed = 0.0;  ///< sqrt(omega_m^2 - |Omegadot_N|^2) (eq. 6) [rad/s]
-  double force_error = 0.0;       ///< |F^X| - F_d [N]
-  double torque_error = 0.0;      ///< |F^Omega| - M_d [N*m]
+  double force_error = 0.0;               ///< |F^X| - F_d [N]
+  double torque_error = 0.0;              ///< |F^Omega| - M_d [N*m]
   bool contact = false;
-  uint32_t cases = 0;             ///< CSurfaceCase bits
+  uint32_t cases = 0;  ///< CSurfaceCase bits
   bool has(CSurfaceCase c) const { return (cases & c) != 0; }
 };
 
@@ -157,8 +157,7 @@ class CSurfaceLaw {
   /// @param torque F^Omega [N*m], size angles()
   /// @param goal Xdot_i [m/s], size positions()
   /// @param angular_goal Omegadot_i [rad/s], size angles()
-  const CSurfaceOutput& step(const CPart& force, const CPart& torque, const CPart& goal,
-                             const CPart& angular_goal);
+  const CSurfaceOutput& step(const CPart& force, const CPart& torque, const CPart& goal, const CPart& angular_goal);
 
   const CSurfaceOutput& output() const { return out_; }
   bool in_contact() const { return contact_; }
@@ -185,8 +184,8 @@ class CSurfaceLaw {
 /// sensor is under the table (fixed in the base frame) with its origin at `sensor` [m]
 /// (strategy parameters sensor_x, sensor_y, sensor_z, default 0: the base origin); the
 /// grasp point is the tool centre point (the measured pose's position).
-Eigen::Vector3d torque_about(const Eigen::Vector3d& grasp, const Eigen::Vector3d& sensor,
-                             const Eigen::Vector3d& force, const Eigen::Vector3d& torque_at_sensor);
+Eigen::Vector3d torque_about(const Eigen::Vector3d& grasp, const Eigen::Vector3d& sensor, const Eigen::Vector3d& force,
+                             const Eigen::Vector3d& torque_at_sensor);
 
 /// The operator's rough goal as a velocity in configuration space (x, y, z, theta).
 /// Positions and angles are made commensurable by a length `angle_scale` [m/rad]: the
@@ -195,9 +194,9 @@ Eigen::Vector3d torque_about(const Eigen::Vector3d& grasp, const Eigen::Vector3d
 /// |omega| > angular_speed the whole vector is scaled down (direction kept). angle_scale
 /// is about the grasp-to-tip distance: a rotation of 1 rad moves the tip ~angle_scale m.
 struct GoalVelocity {
-  Eigen::Vector3d linear = Eigen::Vector3d::Zero();      ///< [m/s]
-  double angular = 0.0;                                  ///< [rad/s]
-  Eigen::Vector3d direction = Eigen::Vector3d::Zero();   ///< unit position part of dir (0 if none)
+  Eigen::Vector3d linear = Eigen::Vector3d::Zero();     ///< [m/s]
+  double angular = 0.0;                                 ///< [rad/s]
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< unit position part of dir (0 if none)
 };
 /// @throw ParameterError if the direction is zero
 GoalVelocity goal_velocity(const Eigen::Vector3d& dir, double dir_theta, double angle_scale, double speed,
@@ -234,7 +233,7 @@ class InsertionMonitor {
   Outcome update(const Measurement& m, std::string& reason);
 
   double travel() const { return travel_; }            ///< [m] progress along d now
-  double best_travel() const { return best_; }          ///< [m] furthest progress (by steps)
+  double best_travel() const { return best_; }         ///< [m] furthest progress (by steps)
   double opposing_force() const { return opposing_; }  ///< [N] -F . d
   const Eigen::Vector3d& direction() const { return direction_; }
 
@@ -295,16 +294,16 @@ class CSurfaceStrategy : public Strategy {
 /// omega = gain_angular (M - M_d) saturated at `angular_speed`, else `w_position`.
 struct HybridLaw {
   bool select_x = false, select_y = true, select_theta = true;  ///< true = force-controlled
-  Eigen::Vector3d desired = Eigen::Vector3d::Zero();  ///< (Fx [N], Fy [N], Mz [N*m]) in the frame
-  double gain = 1e-3;          ///< [m/s/N]
-  double gain_angular = 0.5;   ///< [rad/s/(N*m)]
-  double speed = 0.005;        ///< [m/s] saturation of a force-controlled axis
-  double angular_speed = 0.2;  ///< [rad/s]
+  Eigen::Vector3d desired = Eigen::Vector3d::Zero();            ///< (Fx [N], Fy [N], Mz [N*m]) in the frame
+  double gain = 1e-3;                                           ///< [m/s/N]
+  double gain_angular = 0.5;                                    ///< [rad/s/(N*m)]
+  double speed = 0.005;                                         ///< [m/s] saturation of a force-controlled axis
+  double angular_speed = 0.2;                                   ///< [rad/s]
   /// @param frame compliance frame angle in the base frame [rad]
   /// @param force (Fx, Fy) base frame [N]; @param torque Mz about the grasp point [N*m]
   /// @return twist (vx, vy, 0, wz) in the base frame
-  Eigen::Vector4d velocity(double frame, const Eigen::Vector2d& force, double torque,
-                           const Eigen::Vector2d& v_position, double w_position) const;
+  Eigen::Vector4d velocity(double frame, const Eigen::Vector2d& force, double torque, const Eigen::Vector2d& v_position,
+                           double w_position) const;
 };
 
 /// "hybrid-fixed" (Raibert and Craig): a fixed compliance frame at angle `frame_theta` in

@@ -20,10 +20,10 @@ class ParameterError : public std::invalid_argument {
 
 struct ParameterSpec {
   std::string name;
-  std::string unit;   ///< e.g. "m/s", "N", "-"
+  std::string unit;  ///< e.g. "m/s", "N", "-"
   double lo;
   double hi;
-  double fallback;    ///< default; NaN with `optional` = "not given"
+  double fallback;  ///< default; NaN with `optional` = "not given"
   bool optional = false;
   std::string help;
   /// Former names, still accepted in configuration files and requests (read as `name`).
@@ -44,8 +44,8 @@ class Parameters {
   /// Defaults from `specs`, then `defaults` (from configuration), then `request`.
   /// @param context names the source in messages, e.g. "task 3 (guarded)"
   /// @throw ParameterError
-  static Parameters resolve(const ParameterSpecs& specs, const NamedValues& defaults,
-                            const NamedValues& request, const std::string& context);
+  static Parameters resolve(const ParameterSpecs& specs, const NamedValues& defaults, const NamedValues& request,
+                            const std::string& context);
   /// Validates a set of defaults only (for configuration loading). @throw ParameterError
   static void check(const ParameterSpecs& specs, const NamedValues& values, const std::string& context);
 

@@ -139,10 +139,10 @@ class ScrewStrategy : public Strategy {
 
   ScrewLaw law_;
   double rotation_limit_, depth_goal_, turns_goal_, stall_time_, contact_timeout_, max_force_;
-  double theta0_ = 0.0;          ///< [rad] theta at the start (the rotation range is counted from it)
-  double theta_contact_ = 0.0;   ///< [rad] theta when the screwing began (first rotation)
-  double z_contact_ = 0.0;       ///< [m] z when the screwing began
-  double last_rotation_ = 0.0;   ///< [s] last time the law rotated (or the first contact)
+  double theta0_ = 0.0;         ///< [rad] theta at the start (the rotation range is counted from it)
+  double theta_contact_ = 0.0;  ///< [rad] theta when the screwing began (first rotation)
+  double z_contact_ = 0.0;      ///< [m] z when the screwing began
+  double last_rotation_ = 0.0;  ///< [s] last time the law rotated (or the first contact)
   double screwed_angle_ = 0.0, depth_ = 0.0;
   bool had_contact_ = false;  ///< the first axial contact happened
   bool screwing_ = false;     ///< the first rotation happened

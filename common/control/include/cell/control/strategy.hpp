@@ -26,12 +26,12 @@ namespace cell::control {
 
 /// What a strategy sees each cycle. Frames: robot base frame, SI units.
 struct Measurement {
-  double time = 0.0;                         ///< [s] since the task started
+  double time = 0.0;                                 ///< [s] since the task started
   Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< [N] environment on the tool
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();  ///< [N*m] about the sensor origin
   uint64_t wrench_seq = 0;
-  Pose pose = Pose::Zero();                  ///< measured tool pose (x, y, z, theta)
-  Pose target = Pose::Zero();                ///< pose the robot's servo is commanding
+  Pose pose = Pose::Zero();    ///< measured tool pose (x, y, z, theta)
+  Pose target = Pose::Zero();  ///< pose the robot's servo is commanding
 };
 
 enum class Outcome { running, succeeded, failed };
@@ -66,9 +66,9 @@ struct ControlEstimate {
   bool contact = false;
   Eigen::Vector4d normal = Eigen::Vector4d::Zero();   ///< C-surface normal N
   Eigen::Vector4d tangent = Eigen::Vector4d::Zero();  ///< tangent T toward the goal
-  double force_error = 0.0;   ///< [N]
-  double torque_error = 0.0;  ///< [N*m]
-  uint32_t cases = 0;         ///< strategy-specific flags
+  double force_error = 0.0;                           ///< [N]
+  double torque_error = 0.0;                          ///< [N*m]
+  uint32_t cases = 0;                                 ///< strategy-specific flags
 };
 
 class Strategy {

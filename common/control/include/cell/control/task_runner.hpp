@@ -56,7 +56,7 @@ struct RobotSample {
   Pose pose = Pose::Zero();    ///< measured tool pose
   Pose target = Pose::Zero();  ///< the servo's target
   motion::Mode mode = motion::Mode::fault;
-  uint32_t faults = 0;          ///< motion::Fault bits
+  uint32_t faults = 0;  ///< motion::Fault bits
   std::string fault_reason;
   uint64_t last_command_seq = 0;  ///< the latest command the servo took
 };
@@ -113,9 +113,9 @@ class TaskRunnerOutput {
 
 class TaskRunner {
  public:
-  static constexpr int64_t kHoldAfterNs = 3000000;   ///< without a measurement: hold still
+  static constexpr int64_t kHoldAfterNs = 3000000;       ///< without a measurement: hold still
   static constexpr int64_t kStatusPeriodNs = 100000000;  ///< the running task's status
-  static constexpr size_t kEndedKept = 4096;          ///< ended tasks whose status is answered
+  static constexpr size_t kEndedKept = 4096;             ///< ended tasks whose status is answered
 
   TaskRunner(const ForceConfig& config, TaskRunnerOutput& out);
 

@@ -10,9 +10,9 @@
 namespace cell::control {
 
 struct SafetyLimits {
-  double force_limit = 200.0;   ///< [N] any |F_i| above this aborts
-  double torque_limit = 20.0;   ///< [N*m] any |M_i| above this aborts
-  double timeout = 60.0;        ///< [s] a task still running after this fails
+  double force_limit = 200.0;  ///< [N] any |F_i| above this aborts
+  double torque_limit = 20.0;  ///< [N*m] any |M_i| above this aborts
+  double timeout = 60.0;       ///< [s] a task still running after this fails
 };
 
 class TaskSupervisor {

@@ -51,8 +51,7 @@ int parse_domain_id(const std::string& text, const std::string& what);
 /// against its flags, takes values, and leaves anything it does not know to unknown().
 class CommandLine {
  public:
-  CommandLine(int argc, char** argv, unsigned shared_flags = kNoSharedFlags,
-              SharedArgs defaults = SharedArgs{});
+  CommandLine(int argc, char** argv, unsigned shared_flags = kNoSharedFlags, SharedArgs defaults = SharedArgs{});
 
   /// Moves to the next argument; false when there is none left.
   bool next();
@@ -91,7 +90,6 @@ class CommandLine {
 /// Runs `parse`, the program's reading of its CommandLine. Returns the code the program must
 /// exit with now, or -1 to go on: 0 after --help (`usage` printed on stdout); 2 after a
 /// UsageError (printed on stderr as "PROGRAM: message (see PROGRAM --help)").
-int parse_command_line(const std::string& program, const std::string& usage,
-                       const std::function<void()>& parse);
+int parse_command_line(const std::string& program, const std::string& usage, const std::function<void()>& parse);
 
 }  // namespace cell

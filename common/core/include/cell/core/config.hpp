@@ -65,8 +65,7 @@ class ConfigNode {
     for (std::size_t i = 0; i < N; ++i) out[i] = values[i];
     return out;
   }
-  std::vector<double> number_list(const std::string& key, std::size_t size, double lo,
-                                  double hi) const;
+  std::vector<double> number_list(const std::string& key, std::size_t size, double lo, double hi) const;
 
   /// Rejects keys of this mapping that were never read. @throw ConfigError
   void finish() const;

@@ -46,10 +46,10 @@ class PeriodicTimer {
 
 /// Real-time options of a service loop (all off by default).
 struct RealtimeOptions {
-  int fifo_priority = 0;   ///< SCHED_FIFO priority 1..99, 0 = keep the default scheduler
-  bool lock_memory = false;///< mlockall(MCL_CURRENT | MCL_FUTURE)
-  int cpu = -1;            ///< pin the calling thread to this CPU, -1 = any
-  bool enforce = true;     ///< a requested option that cannot be applied stops the service
+  int fifo_priority = 0;     ///< SCHED_FIFO priority 1..99, 0 = keep the default scheduler
+  bool lock_memory = false;  ///< mlockall(MCL_CURRENT | MCL_FUTURE)
+  int cpu = -1;              ///< pin the calling thread to this CPU, -1 = any
+  bool enforce = true;       ///< a requested option that cannot be applied stops the service
 };
 
 /// Reads the optional `realtime` mapping of a service's section (keys fifo_priority

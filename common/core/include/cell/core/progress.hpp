@@ -33,8 +33,7 @@ class Progress {
   /// @param what   the prefix, e.g. "cell-eval"
   /// @param unit   what is counted, e.g. "trials"
   /// @param total  how many there will be (0: unknown, no estimate of the time left)
-  Progress(std::string what, std::string unit, std::size_t total, Options options, std::ostream& out,
-           Clock clock = {});
+  Progress(std::string what, std::string unit, std::size_t total, Options options, std::ostream& out, Clock clock = {});
   /// Writes to std::cerr, terminal = isatty(2).
   Progress(std::string what, std::string unit, std::size_t total, bool quiet);
   ~Progress();
@@ -49,8 +48,8 @@ class Progress {
   void finish();
 
   /// The line for `done` of `total` after `elapsed` seconds (without \r or newline).
-  static std::string format(const std::string& what, const std::string& unit, std::size_t done,
-                            std::size_t total, double elapsed);
+  static std::string format(const std::string& what, const std::string& unit, std::size_t done, std::size_t total,
+                            double elapsed);
   /// "4 s", "2 min 05 s", "1 h 03 min".
   static std::string format_duration(double seconds);
 

@@ -1,7 +1,7 @@
 #pragma once
 // Thin RAII helpers over Fast DDS 2.9 for the services: one participant per process,
-// typed writers and readers created from the XML QoS profiles of deploy/dds/endpoints.xml (joined into BUILD/deploy/dds/profiles*.xml)
-// (QoS is configuration, not code). Every return code is checked; set-up failures throw
+// typed writers and readers created from the XML QoS profiles of deploy/dds/endpoints.xml (joined into
+// BUILD/deploy/dds/profiles*.xml) (QoS is configuration, not code). Every return code is checked; set-up failures throw
 // DdsError naming the entity, loop-time operations return bool.
 //
 // Topic names and the QoS profile each uses are in topics.hpp. DDS-Security: security.hpp.
@@ -86,8 +86,7 @@ class Participant {
     // parameter and drops every endpoint that carries it (docs/interop.md).
     type->auto_fill_type_information(false);
     const std::string type_name = type.get_type_name();
-    if (type.register_type(participant_) != kOk)
-      throw DdsError("cannot register type " + type_name);
+    if (type.register_type(participant_) != kOk) throw DdsError("cannot register type " + type_name);
     fdds::Topic* t = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
     if (!t) throw DdsError("cannot create topic " + name + " of type " + type_name);
     topics_[name] = t;
@@ -152,8 +151,7 @@ class Reader {
          fdds::DataReaderListener* listener = nullptr)
       : participant_(p) {
     reader_ = p.subscriber()->create_datareader_with_profile(
-        p.topic<PST>(topic), profile, listener,
-        listener ? fdds::StatusMask::all() : fdds::StatusMask::none());
+        p.topic<PST>(topic), profile, listener, listener ? fdds::StatusMask::all() : fdds::StatusMask::none());
     if (!reader_)
       throw DdsError("cannot create a reader on " + topic + " with QoS profile '" + profile + "'" +
                      p.refusal_hint("subscribe to", topic));

@@ -29,8 +29,10 @@ class CellReadiness {
     std::string m;
     if (!robot_) m += " no robot state out of fault (cell-motion, cell-sim);";
     if (!sensor_) m += " no unflagged wrench (cell-sensor, cell-sim);";
-    if (!force_seen_) m += " no task status (cell-force);";
-    else if (!force_ready_) m += " cell-force does not hear a fresh wrench and robot state yet;";
+    if (!force_seen_)
+      m += " no task status (cell-force);";
+    else if (!force_ready_)
+      m += " cell-force does not hear a fresh wrench and robot state yet;";
     return m;
   }
 

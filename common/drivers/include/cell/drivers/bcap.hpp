@@ -63,17 +63,17 @@ struct Config {
   std::string address;  ///< the controller's IPv4 address
   uint16_t port = kDefaultPort;
   Transport transport = Transport::tcp;
-  int udp_retries = 3;  ///< UDP: tries of a set-up or shut-down request in all (1..7)
-  std::string provider = "CaoProv.DENSO.RC8";  ///< the ORiN provider of the controller
-  std::string robot = "Arm";                   ///< Controller_GetRobot's name
-  double cycle = 0.008;          ///< [s] the controller's slave-mode cycle
-  double reply_margin = 0.004;   ///< [s] no slvMove reply within cycle + this: an error
-  double setup_timeout = 2.0;    ///< [s] for each set-up and shut-down request
+  int udp_retries = 3;                                   ///< UDP: tries of a set-up or shut-down request in all (1..7)
+  std::string provider = "CaoProv.DENSO.RC8";            ///< the ORiN provider of the controller
+  std::string robot = "Arm";                             ///< Controller_GetRobot's name
+  double cycle = 0.008;                                  ///< [s] the controller's slave-mode cycle
+  double reply_margin = 0.004;                           ///< [s] no slvMove reply within cycle + this: an error
+  double setup_timeout = 2.0;                            ///< [s] for each set-up and shut-down request
   std::string arm_length_variable = "@ARM_LENGTH";       ///< [mm] (l1, l2)
   std::string lower_limit_variable = "@SOFT_LIMIT_LOW";  ///< J-type units, J1..J4
   std::string upper_limit_variable = "@SOFT_LIMIT_HIGH";
-  int j3_sign = 1;          ///< +1: J3 grows with q3 (up); -1: J3 grows downward
-  double j3_offset = 0.0;   ///< [m] q3 at J3 = 0
+  int j3_sign = 1;               ///< +1: J3 grows with q3 (up); -1: J3 grows downward
+  double j3_offset = 0.0;        ///< [m] q3 at J3 = 0
   ScaraGeometry robot_geometry;  ///< the configuration's robot section
 };
 
@@ -100,8 +100,8 @@ class Arm final : public ArmDriver {
   bool write_setpoint(const Joints& q, const Joints& qd) override;
   bool failed(std::string& reason) const override;
 
-  uint64_t cycles() const { return cycles_.load(); }      ///< slvMove replies received
-  uint64_t clamped() const { return clamped_.load(); }    ///< set-points limited before sending
+  uint64_t cycles() const { return cycles_.load(); }    ///< slvMove replies received
+  uint64_t clamped() const { return clamped_.load(); }  ///< set-points limited before sending
 
  private:
   // One request and its reply within `timeout_ns`: false with the reason in error_. Over
@@ -128,7 +128,7 @@ class Arm final : public ArmDriver {
   StreamDecoder stream_;
   std::vector<uint8_t> out_;
   Packet request_, reply_;
-  std::string error_;   // of the last call
+  std::string error_;  // of the last call
   int32_t last_hresult_ = 0;
   uint32_t controller_ = 0, robot_ = 0;
   bool have_controller_ = false, have_robot_ = false, arm_taken_ = false, motor_on_ = false, slave_ = false;

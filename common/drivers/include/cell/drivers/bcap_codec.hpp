@@ -26,8 +26,8 @@
 
 namespace cell::drivers::bcap {
 
-inline constexpr uint8_t kSoh = 0x01;  // bcapclient.py _BCAP_SOH
-inline constexpr uint8_t kEot = 0x04;  // bcapclient.py _BCAP_EOT
+inline constexpr uint8_t kSoh = 0x01;           // bcapclient.py _BCAP_SOH
+inline constexpr uint8_t kEot = 0x04;           // bcapclient.py _BCAP_EOT
 inline constexpr std::size_t kHeaderSize = 15;  // SOH .. argument count
 inline constexpr std::size_t kMinPacketSize = kHeaderSize + 1;
 /// Larger packets are refused as malformed: the subset the cell uses stays far below.
@@ -54,14 +54,14 @@ enum : int32_t {
   kOk = 0,
   kExecuting = 0x00000900,  ///< S_EXECUTING: the final reply follows (bcapclient.py `_bcap_recv`)
 };
-inline constexpr uint32_t kETimeout = 0x80000900u;           ///< E_TIMEOUT
-inline constexpr uint32_t kEInvalidPacket = 0x80010000u;     ///< E_INVALIDPACKET
-inline constexpr uint32_t kEInvalidArg = 0x80070057u;        ///< E_INVALIDARG
-inline constexpr uint32_t kEHandle = 0x80070006u;            ///< E_HANDLE
-inline constexpr uint32_t kEInvalidCmdName = 0x80000904u;    ///< E_INVALID_CMD_NAME
-inline constexpr uint32_t kENotSlaveMode = 0x83500121u;      ///< slvMove while not in slave mode (#42)
-inline constexpr uint32_t kESpeedLimitOver = 0x84201482u;    ///< "J* command speed limit over" (#19, #49)
-inline constexpr uint32_t kEBufferFull = 0x83201483u;        ///< E_BUF_FULL (denso_robot_ros)
+inline constexpr uint32_t kETimeout = 0x80000900u;         ///< E_TIMEOUT
+inline constexpr uint32_t kEInvalidPacket = 0x80010000u;   ///< E_INVALIDPACKET
+inline constexpr uint32_t kEInvalidArg = 0x80070057u;      ///< E_INVALIDARG
+inline constexpr uint32_t kEHandle = 0x80070006u;          ///< E_HANDLE
+inline constexpr uint32_t kEInvalidCmdName = 0x80000904u;  ///< E_INVALID_CMD_NAME
+inline constexpr uint32_t kENotSlaveMode = 0x83500121u;    ///< slvMove while not in slave mode (#42)
+inline constexpr uint32_t kESpeedLimitOver = 0x84201482u;  ///< "J* command speed limit over" (#19, #49)
+inline constexpr uint32_t kEBufferFull = 0x83201483u;      ///< E_BUF_FULL (denso_robot_ros)
 
 /// Slave mode (denso_robot_ros denso_robot.h SlaveMode::Modes): 0x00t, 0x10t, 0x20t with t = 1
 /// P-type (pose), 2 J-type (joints), 3 T-type; 0 leaves slave mode. Mode 0 is synchronous:

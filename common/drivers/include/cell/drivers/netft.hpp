@@ -87,14 +87,14 @@ const char* force_unit_name(uint8_t code);
 const char* torque_unit_name(uint8_t code);
 
 struct Config {
-  std::string address;          ///< the sensor's IPv4 address (no name lookup at start-up)
+  std::string address;  ///< the sensor's IPv4 address (no name lookup at start-up)
   uint16_t port = kDefaultPort;
-  double counts_per_force = 0;     ///< [counts/N] configured; 0: only from the sensor
-  double counts_per_torque = 0;    ///< [counts/(N*m)]
+  double counts_per_force = 0;                   ///< [counts/N] configured; 0: only from the sensor
+  double counts_per_torque = 0;                  ///< [counts/(N*m)]
   uint16_t calibration_port = kCalibrationPort;  ///< 0: do not ask the sensor
-  double rate_hz = 1000;           ///< the RDT rate set on the sensor: checked against what arrives
-  double first_record_timeout = 1.0;  ///< [s] the stream must start within this
-  uint32_t fault_status_mask = 0xffffffffu;  ///< status bits that make a record a fault
+  double rate_hz = 1000;                         ///< the RDT rate set on the sensor: checked against what arrives
+  double first_record_timeout = 1.0;             ///< [s] the stream must start within this
+  uint32_t fault_status_mask = 0xffffffffu;      ///< status bits that make a record a fault
 };
 
 /// The `netft:` subsection of the sensor section (and its rate_hz). @throw ConfigError
@@ -168,8 +168,8 @@ class Sensor final : public ForceSensorDriver {
   RawSample pending_;  ///< the first record, received by the constructor
   std::atomic<uint64_t> delivered_{0}, lost_{0}, rejected_{0}, faulted_{0}, restarts_{0};
   int64_t last_good_ns_ = 0, last_start_ns_ = 0;  // monotonic
-  int last_errno_ = 0;                             // of the last failed receive, for messages
-  uint32_t last_status_ = 0;                       // of the last faulted record, for messages
+  int last_errno_ = 0;                            // of the last failed receive, for messages
+  uint32_t last_status_ = 0;                      // of the last faulted record, for messages
   int64_t rate_first_stamp_ns_ = 0;
   uint64_t rate_first_sequence_ = 0;
   bool rate_checked_ = false;

@@ -71,15 +71,15 @@ struct TaskResult {
   TaskState state = TaskState::rejected;
   std::string strategy;
   std::string reason;
-  double time = 0.0;                                   ///< [s] simulated, start to end
+  double time = 0.0;                                      ///< [s] simulated, start to end
   Eigen::Vector3d peak_force = Eigen::Vector3d::Zero();   ///< max |Fx|, |Fy|, |Fz| [N]
   Eigen::Vector3d peak_torque = Eigen::Vector3d::Zero();  ///< max |Mx|, |My|, |Mz| [N*m]
-  Pose final_pose = Pose::Zero();                      ///< measured at the end
+  Pose final_pose = Pose::Zero();                         ///< measured at the end
   Eigen::Vector3d final_force = Eigen::Vector3d::Zero();  ///< wrench at the end [N]
   Eigen::Vector3d final_torque = Eigen::Vector3d::Zero();
   control::CommandKind final_command = control::CommandKind::stop;  ///< last command sent
-  motion::Mode final_mode = motion::Mode::fault;       ///< servo mode after the end
-  double wall_time = 0.0;                              ///< [s] real time the run took
+  motion::Mode final_mode = motion::Mode::fault;                    ///< servo mode after the end
+  double wall_time = 0.0;                                           ///< [s] real time the run took
   bool succeeded() const { return state == TaskState::succeeded; }
 };
 
@@ -109,7 +109,7 @@ class InProcessCell : control::TaskRunnerOutput {
   /// A bad parameter or a cell not ready (TaskRunner's admission) gives `rejected`.
   TaskResult run_task(const std::string& strategy, const control::NamedValues& params, double timeout_s,
                       Trace* trace = nullptr, const control::StrategyInputs& inputs = {});
-  /// The `move` strategy to `pose` (speed 0: its default). 
+  /// The `move` strategy to `pose` (speed 0: its default).
   TaskResult move_to(const Pose& pose, double speed = 0.0, double timeout_s = 30.0);
   /// Ticks with no task for `seconds` (the servo holds / stays stopped).
   void idle(double seconds);
@@ -146,7 +146,7 @@ class InProcessCell : control::TaskRunnerOutput {
   sensing::Processed wrench_;
   control::Command last_command_;
   int64_t period_ns_ = 1000000;
-  int64_t now_ns_ = 0;       ///< servo clock [ns] since reset
+  int64_t now_ns_ = 0;  ///< servo clock [ns] since reset
   uint64_t wrench_seq_ = 0;
   uint32_t task_id_ = 0;
   bool sensor_silent_ = false;

@@ -67,7 +67,7 @@ struct ServerStats {
   uint64_t samples_dropped = 0;    // not handed to the server's thread (pending bound)
   uint64_t client_messages = 0;    // accepted from clients
   uint64_t client_messages_refused = 0;
-  size_t clients = 0;              // connected now
+  size_t clients = 0;  // connected now
 };
 
 class Server {

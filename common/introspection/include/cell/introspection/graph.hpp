@@ -93,7 +93,8 @@ class Graph : private fdds::DomainParticipantListener {
     std::shared_ptr<ftypes::TypeInformation> type_info;
   };
 
-  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&&) override;
+  void on_participant_discovery(fdds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&&) override;
   void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&&) override;
   void on_subscriber_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&&) override;
   void on_type_discovery(fdds::DomainParticipant*, const eprosima::fastrtps::rtps::SampleIdentity&,
@@ -104,7 +105,7 @@ class Graph : private fdds::DomainParticipantListener {
 
   mutable std::mutex mutex_;
   std::map<std::string, std::string> participants_;  // guid prefix -> name
-  std::map<std::string, Endpoint> endpoints_;         // guid -> endpoint
+  std::map<std::string, Endpoint> endpoints_;        // guid -> endpoint
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

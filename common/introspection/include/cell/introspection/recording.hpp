@@ -28,8 +28,8 @@ RecordingFormat format_of_name(const std::string& path);
 
 /// A topic as recorded: the bag's description plus the schema text MCAP carries.
 struct RecordedTopic {
-  BagTopic topic;                 // id is assigned by the writer
-  std::string omg_idl;            // the type's OMG IDL (MCAP schema); may be empty if unresolved
+  BagTopic topic;                  // id is assigned by the writer
+  std::string omg_idl;             // the type's OMG IDL (MCAP schema); may be empty if unresolved
   std::vector<BagType> dependent;  // the types it depends on
 };
 

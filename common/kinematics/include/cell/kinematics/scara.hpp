@@ -23,12 +23,12 @@ using Pose = Eigen::Vector4d;    ///< (x, y, z, theta)
 enum class Elbow { right, left };  ///< right: q2 > 0 (counter-clockwise elbow), left: q2 < 0
 
 struct ScaraGeometry {
-  double l1 = 0.45;          ///< [m] shoulder to elbow
-  double l2 = 0.35;          ///< [m] elbow to wrist axis
-  double tool_length = 0.0;  ///< [m] flange to TCP along -z
+  double l1 = 0.45;                        ///< [m] shoulder to elbow
+  double l2 = 0.35;                        ///< [m] elbow to wrist axis
+  double tool_length = 0.0;                ///< [m] flange to TCP along -z
   Joints q_min{-2.30, -2.60, 0.0, -6.28};  ///< [rad, rad, m, rad]
   Joints q_max{2.30, 2.60, 0.42, 6.28};
-  Joints qd_max{7.3, 11.5, 1.1, 41.9};    ///< [rad/s, rad/s, m/s, rad/s] per-joint speed limits
+  Joints qd_max{7.3, 11.5, 1.1, 41.9};  ///< [rad/s, rad/s, m/s, rad/s] per-joint speed limits
   Elbow elbow = Elbow::right;
 };
 

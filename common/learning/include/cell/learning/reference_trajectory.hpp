@@ -46,10 +46,10 @@ class LearningError : public std::runtime_error {
 
 /// One sample of a recorded run; pose and wrench in the robot (base) frame.
 struct RunSample {
-  double t = 0.0;                                      ///< [s]
-  Eigen::Vector4d pose = Eigen::Vector4d::Zero();      ///< (x, y, z [m], θ [rad]) of the tool
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();     ///< (Fx, Fy, Fz) [N]
-  double torque_z = 0.0;                               ///< Mz [N·m]
+  double t = 0.0;                                   ///< [s]
+  Eigen::Vector4d pose = Eigen::Vector4d::Zero();   ///< (x, y, z [m], θ [rad]) of the tool
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< (Fx, Fy, Fz) [N]
+  double torque_z = 0.0;                            ///< Mz [N·m]
 };
 
 /// At most this many control points: the interpolation solves a dense n x n system.
@@ -88,24 +88,22 @@ struct ControlPoint {
 /// Indices of the selected samples, increasing: the first sample, every quiet sample, the
 /// last sample. @throw LearningError fewer than 2 samples, a non-finite sample, times not
 /// strictly increasing, invalid parameters.
-std::vector<std::size_t> select_samples(const std::vector<RunSample>& run,
-                                        const LearningParams& params);
+std::vector<std::size_t> select_samples(const std::vector<RunSample>& run, const LearningParams& params);
 
 /// Thins increasing `indices` of `run` so that kept samples are at least min_dt apart.
 /// Keeps the first and the last index always: a point too close before the last one is
 /// dropped instead of the last (the first and last stay even if closer than min_dt).
-std::vector<std::size_t> thin_samples(const std::vector<RunSample>& run,
-                                      const std::vector<std::size_t>& indices, double min_dt);
+std::vector<std::size_t> thin_samples(const std::vector<RunSample>& run, const std::vector<std::size_t>& indices,
+                                      double min_dt);
 
 class ReferenceTrajectory {
  public:
   /// Interpolates through `points` (times strictly increasing, 2 to kMaxControlPoints,
   /// finite) with the given degree (0: the default, min(3, n − 1)). @throw LearningError
-  static ReferenceTrajectory from_control_points(std::vector<ControlPoint> points,
-                                                 int degree = 0);
+  static ReferenceTrajectory from_control_points(std::vector<ControlPoint> points, int degree = 0);
 
-  double t0() const { return points_.front().t; }     ///< [s]
-  double t_end() const { return points_.back().t; }   ///< [s]
+  double t0() const { return points_.front().t; }    ///< [s]
+  double t_end() const { return points_.back().t; }  ///< [s]
   int degree() const { return degree_; }
   const std::vector<ControlPoint>& control_points() const { return points_; }
 
@@ -134,7 +132,6 @@ class ReferenceTrajectory {
 };
 
 /// select_samples + thin_samples + from_control_points. @throw LearningError
-ReferenceTrajectory learn_reference_trajectory(const std::vector<RunSample>& run,
-                                               const LearningParams& params = {});
+ReferenceTrajectory learn_reference_trajectory(const std::vector<RunSample>& run, const LearningParams& params = {});
 
 }  // namespace cell::learning

@@ -42,7 +42,7 @@ struct Schema {
 
 struct Channel {
   uint16_t id = 0;
-  uint16_t schema_id = 0;        // 0: no schema
+  uint16_t schema_id = 0;  // 0: no schema
   std::string topic;
   std::string message_encoding;  // e.g. "cdr"
   std::map<std::string, std::string> metadata;

@@ -34,11 +34,11 @@ namespace cell::motion {
 
 struct CyclePacerConfig {
   int64_t period_ns = 1'000'000;
-  int64_t early_ns = 200'000;   ///< window before the locked phase
-  int64_t late_ns = 500'000;    ///< window after it
-  int64_t slew_ns = 2'000;      ///< phase correction per cycle
-  double lock_quantile = 0.5;   ///< fraction of the commands to arrive before the grid point
-  int unlock_after = 50;        ///< cycles without a command before the grid runs free
+  int64_t early_ns = 200'000;  ///< window before the locked phase
+  int64_t late_ns = 500'000;   ///< window after it
+  int64_t slew_ns = 2'000;     ///< phase correction per cycle
+  double lock_quantile = 0.5;  ///< fraction of the commands to arrive before the grid point
+  int unlock_after = 50;       ///< cycles without a command before the grid runs free
 };
 
 /// Reads `phase_window_early` and `phase_window_late` [s] of the motion section, each in
@@ -76,7 +76,7 @@ class CyclePacer {
   // a late command moves the grid later by slew_later_ns_, an early one earlier by
   // slew_earlier_ns_: in the ratio that balances them at the lock quantile
   int64_t slew_later_ns_, slew_earlier_ns_;
-  int64_t grid_ns_;          ///< E_n of the next cycle
+  int64_t grid_ns_;  ///< E_n of the next cycle
   bool locked_ = false;
   int cycles_without_command_ = 0;
   int64_t last_offset_ns_ = 0;

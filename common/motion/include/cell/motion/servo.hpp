@@ -55,26 +55,26 @@ enum Fault : uint32_t {
 };
 
 struct Workspace {
-  double r_min = 0.15, r_max = 0.79;   ///< [m] radial distance of the TCP from the first axis
-  double x_min = -0.8, x_max = 0.8;    ///< [m]
-  double y_min = -0.8, y_max = 0.8;    ///< [m]
-  double z_min = -0.2, z_max = 0.3;    ///< [m] TCP height
+  double r_min = 0.15, r_max = 0.79;  ///< [m] radial distance of the TCP from the first axis
+  double x_min = -0.8, x_max = 0.8;   ///< [m]
+  double y_min = -0.8, y_max = 0.8;   ///< [m]
+  double z_min = -0.2, z_max = 0.3;   ///< [m] TCP height
   bool contains(const Pose& p) const;
   /// Which bound `p` violates, for messages; empty if inside.
   std::string violation(const Pose& p) const;
 };
 
 struct ServoConfig {
-  double period = 0.001;            ///< [s] servo period
-  double command_timeout = 0.02;    ///< [s] no command for this long stops the robot
-  double state_timeout = 0.02;      ///< [s] no joint state for this long is a driver fault
-  double max_linear_speed = 0.25;   ///< [m/s] TCP speed limit
-  double max_angular_speed = 3.0;   ///< [rad/s] tool rotation speed limit
-  double pose_linear_speed = 0.05;  ///< [m/s] default speed toward a pose target
-  double pose_angular_speed = 0.5;  ///< [rad/s]
-  double frozen_motion = 5e-4;      ///< [rad or m, per joint] set-point travel that a frozen reading betrays
-  double joint_limit_margin = 0.05; ///< [rad or m] a measured joint beyond its limit by more is refused
-  double command_max_age = 1.0;     ///< [s] a command stamped further from this host's clock is refused; 0: not checked
+  double period = 0.001;             ///< [s] servo period
+  double command_timeout = 0.02;     ///< [s] no command for this long stops the robot
+  double state_timeout = 0.02;       ///< [s] no joint state for this long is a driver fault
+  double max_linear_speed = 0.25;    ///< [m/s] TCP speed limit
+  double max_angular_speed = 3.0;    ///< [rad/s] tool rotation speed limit
+  double pose_linear_speed = 0.05;   ///< [m/s] default speed toward a pose target
+  double pose_angular_speed = 0.5;   ///< [rad/s]
+  double frozen_motion = 5e-4;       ///< [rad or m, per joint] set-point travel that a frozen reading betrays
+  double joint_limit_margin = 0.05;  ///< [rad or m] a measured joint beyond its limit by more is refused
+  double command_max_age = 1.0;  ///< [s] a command stamped further from this host's clock is refused; 0: not checked
   Workspace workspace;
 };
 
@@ -90,10 +90,10 @@ enum class CommandKind { twist, pose, stop, unknown };  ///< unknown: a kind on 
 
 struct ServoCommand {
   CommandKind kind = CommandKind::stop;
-  int raw_kind = 0;                 ///< the kind as received, for the message naming an unknown one
+  int raw_kind = 0;  ///< the kind as received, for the message naming an unknown one
   Eigen::Vector4d twist = Eigen::Vector4d::Zero();
   Pose pose = Pose::Zero();
-  double linear_speed = 0.0;        ///< 0 = default
+  double linear_speed = 0.0;  ///< 0 = default
   double angular_speed = 0.0;
   uint64_t seq = 0;
   uint64_t answers_wrench_seq = 0;

@@ -14,12 +14,12 @@
 namespace cell::sensing {
 
 struct PipelineConfig {
-  double sensor_yaw = 0.0;      ///< [rad] rotation of the sensor frame about z w.r.t. base
-  int tare_samples = 200;       ///< readings averaged into the bias
-  double cutoff_hz = 100.0;     ///< first-order low-pass cut-off [Hz]; 0 = no filter
-  double sample_period = 0.001; ///< [s] nominal reading period (for the filter)
-  double force_range = 660.0;   ///< [N] rated range per force channel (saturation above)
-  double torque_range = 60.0;   ///< [N*m] rated range per torque channel
+  double sensor_yaw = 0.0;       ///< [rad] rotation of the sensor frame about z w.r.t. base
+  int tare_samples = 200;        ///< readings averaged into the bias
+  double cutoff_hz = 100.0;      ///< first-order low-pass cut-off [Hz]; 0 = no filter
+  double sample_period = 0.001;  ///< [s] nominal reading period (for the filter)
+  double force_range = 660.0;    ///< [N] rated range per force channel (saturation above)
+  double torque_range = 60.0;    ///< [N*m] rated range per torque channel
 };
 
 /// Reads `section` (keys sensor_yaw_deg, tare_samples, cutoff_hz, rate_hz, force_range,
@@ -35,7 +35,7 @@ struct Processed {
   Reading wrench;      ///< base frame, tared, filtered
   bool tared = false;  ///< false while the bias is being measured
   bool saturated = false;
-  bool valid = true;   ///< false if the raw reading was not finite (nothing is output from it)
+  bool valid = true;  ///< false if the raw reading was not finite (nothing is output from it)
 };
 
 class WrenchPipeline {

@@ -35,16 +35,16 @@ class SimError : public std::runtime_error {
 };
 
 struct SimConfig {
-  std::string scene_path;            ///< MJCF file of the cell
-  double tick_period = 0.001;        ///< [s] one tick = one exchange with the drivers (1 kHz)
-  double timestep = 0.0005;          ///< [s] physics step; tick_period must be a multiple
-  double sensor_yaw = 0.0;           ///< [rad] rotation of the sensor frame about z w.r.t. base
-                                     ///< (hidden: the sensor service is told it by config)
-  double force_noise = 0.05;         ///< [N] std of the white noise on each force channel
-  double torque_noise = 0.005;       ///< [N*m] std of the white noise on each torque channel
-  std::array<double, 6> offset{};    ///< [N, N*m] electrical offset added to the reading
-  uint64_t seed = 1;                 ///< noise seed
-  Vec4 initial_joints = Vec4::Zero();///< robot joints at reset (q1, q2, q3, q4)
+  std::string scene_path;              ///< MJCF file of the cell
+  double tick_period = 0.001;          ///< [s] one tick = one exchange with the drivers (1 kHz)
+  double timestep = 0.0005;            ///< [s] physics step; tick_period must be a multiple
+  double sensor_yaw = 0.0;             ///< [rad] rotation of the sensor frame about z w.r.t. base
+                                       ///< (hidden: the sensor service is told it by config)
+  double force_noise = 0.05;           ///< [N] std of the white noise on each force channel
+  double torque_noise = 0.005;         ///< [N*m] std of the white noise on each torque channel
+  std::array<double, 6> offset{};      ///< [N, N*m] electrical offset added to the reading
+  uint64_t seed = 1;                   ///< noise seed
+  Vec4 initial_joints = Vec4::Zero();  ///< robot joints at reset (q1, q2, q3, q4)
 };
 
 /// Reads `section` (keys scene, tick_period, timestep, sensor_yaw_deg, force_noise,
@@ -117,10 +117,10 @@ class CellSim {
   int torque_sensor_adr_ = -1;
   // private: a copy of the model when the configured timestep differs from the scene's
   mjModel_* own_model_ = nullptr;
-  const mjModel_* m_ = nullptr;           // the model this CellSim steps (shared or own)
-  std::array<double, 4> ff_gain_{};       // kv/kp of each servo: ctrl = q + (kv/kp) qd
-  int z_dof_ = -1;                        // q3's dof, carries the Z axis weight compensation
-  double z_weight_ = 0.0;                 // [N] weight of the q3 subtree (servo integral term)
+  const mjModel_* m_ = nullptr;                               // the model this CellSim steps (shared or own)
+  std::array<double, 4> ff_gain_{};                           // kv/kp of each servo: ctrl = q + (kv/kp) qd
+  int z_dof_ = -1;                                            // q3's dof, carries the Z axis weight compensation
+  double z_weight_ = 0.0;                                     // [N] weight of the q3 subtree (servo integral term)
   Eigen::Matrix3d sensor_rot_ = Eigen::Matrix3d::Identity();  // R(yaw): sensor -> base
 };
 

@@ -41,10 +41,10 @@ namespace cell::sim {
 struct BcapControllerConfig {
   std::string address = "127.0.0.1";
   uint16_t port = 5007;
-  bool udp = false;          ///< transport: UDP datagrams, else a TCP stream
-  double cycle = 0.008;      ///< [s] the slave mode's cycle
-  double watchdog = 0.1;     ///< [s] slave mode without a slvMove for this long: left, arm held
-  ScaraGeometry arm;         ///< the controller's parameters: lengths, soft limits, joint speeds
+  bool udp = false;       ///< transport: UDP datagrams, else a TCP stream
+  double cycle = 0.008;   ///< [s] the slave mode's cycle
+  double watchdog = 0.1;  ///< [s] slave mode without a slvMove for this long: left, arm held
+  ScaraGeometry arm;      ///< the controller's parameters: lengths, soft limits, joint speeds
 };
 
 /// The `bcap:` subsection of the sim section; `arm` from the robot section. @throw ConfigError
@@ -65,8 +65,8 @@ class BcapController {
   /// now out. False while no client holds the arm in slave mode and nothing is to be applied
   /// (the simulator then holds its previous set-point).
   bool exchange(const Vec4& measured, int64_t now_ns, Vec4& q_set, Vec4& qd_set);
-  uint64_t moves() const { return moves_.load(); }        ///< slvMove accepted
-  uint64_t refused() const { return refused_.load(); }    ///< slvMove refused
+  uint64_t moves() const { return moves_.load(); }      ///< slvMove accepted
+  uint64_t refused() const { return refused_.load(); }  ///< slvMove refused
 
  private:
   struct Link;
@@ -83,7 +83,7 @@ class BcapController {
   std::mutex mutex_;  // guards what follows, shared by the simulator's thread and serve()
   Vec4 measured_ = Vec4::Zero();
   bool have_measured_ = false;
-  bool active_ = false;           // a set-point ramp to apply
+  bool active_ = false;  // a set-point ramp to apply
   Vec4 ramp_from_ = Vec4::Zero(), ramp_to_ = Vec4::Zero();
   int64_t ramp_start_ns_ = 0;
   std::thread thread_;
@@ -92,8 +92,8 @@ class BcapController {
 struct NetFtConfig {
   std::string address = "127.0.0.1";
   uint16_t port = 49152;
-  double counts_per_force = 1e6;   ///< [counts/N]
-  double counts_per_torque = 1e6;  ///< [counts/(N*m)]
+  double counts_per_force = 1e6;      ///< [counts/N]
+  double counts_per_torque = 1e6;     ///< [counts/(N*m)]
   uint16_t calibration_port = 49151;  ///< TCP, READCALINFO
 };
 
