@@ -19,6 +19,17 @@ add_test(NAME every_test_carries_a_layer_label
                  ${CMAKE_BINARY_DIR} ${cell_test_layers_csv})
 set_tests_properties(every_test_carries_a_layer_label PROPERTIES LABELS unit)
 
+# The code is laid out as .clang-format says (scripts/format applies it)
+find_program(CELL_CLANG_FORMAT NAMES clang-format clang-format-14 REQUIRED)
+file(GLOB_RECURSE cell_formatted_sources CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/common/*.cpp ${PROJECT_SOURCE_DIR}/common/*.hpp
+     ${PROJECT_SOURCE_DIR}/services/*.cpp ${PROJECT_SOURCE_DIR}/services/*.hpp
+     ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.hpp ${PROJECT_SOURCE_DIR}/tests/*.c)
+add_test(NAME format_clang_format
+         COMMAND ${CELL_CLANG_FORMAT} --style=file --dry-run --Werror ${cell_formatted_sources}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(format_clang_format PROPERTIES LABELS unit)
+
 # The DDS-free libraries link no DDS, now or after a change: checked when the build is
 # configured (a violation stops it, naming the chain).
 function(cell_link_closure_has target forbidden out_chain)
