@@ -4,7 +4,10 @@ add_library(cell_control
   src/move.cpp
   src/guarded.cpp
   src/active_compliance.cpp
+  src/c_surface_law.cpp
+  src/insertion_monitor.cpp
   src/c_surface.cpp
+  src/hybrid.cpp
   src/task_supervisor.cpp
   src/task_runner.cpp
   src/force_config.cpp

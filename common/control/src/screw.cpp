@@ -4,19 +4,19 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "strategy_support.hpp"
+
 namespace cell::control {
+
+using detail::clamp_abs;
+using detail::finite;
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double clamp_abs(double v, double limit) { return v > limit ? limit : (v < -limit ? -limit : v); }
-
 void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("screw law: ") + what);
-}
-
-bool finite(const Measurement& m) {
-  return std::isfinite(m.time) && m.force.allFinite() && m.torque.allFinite() && m.pose.allFinite();
 }
 
 }  // namespace

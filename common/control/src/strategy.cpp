@@ -4,6 +4,7 @@
 #include "cell/control/c_surface.hpp"
 #include "cell/control/follow.hpp"
 #include "cell/control/guarded.hpp"
+#include "cell/control/hybrid.hpp"
 #include "cell/control/move.hpp"
 #include "cell/control/screw.hpp"
 

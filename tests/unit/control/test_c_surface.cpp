@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cell/control/c_surface.hpp"
+#include "cell/control/hybrid.hpp"
 #include "cell/control/strategy.hpp"
 #include "unit_support.hpp"
 

@@ -45,7 +45,7 @@
 #include <cstdint>
 #include <string>
 
-#include "cell/control/c_surface.hpp"
+#include "cell/control/c_surface_law.hpp"
 #include "cell/control/parameters.hpp"
 #include "cell/control/strategy.hpp"
 
