@@ -7,7 +7,8 @@ add_library(cell_core
   src/progress.cpp
   src/process.cpp
   src/child_process.cpp
-  src/atomic_file.cpp)
+  src/atomic_file.cpp
+  src/config_edit.cpp)
 target_include_directories(cell_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(cell_core PUBLIC yaml-cpp Threads::Threads PRIVATE $<BUILD_INTERFACE:cell::warnings> PkgConfig::SYSTEMD)

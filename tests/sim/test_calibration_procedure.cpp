@@ -17,6 +17,7 @@
 
 #include "cell/calibration/calibration_procedure.hpp"
 #include "cell/core/config.hpp"
+#include "cell/core/config_edit.hpp"
 #include "cell/evaluation/in_process_cell.hpp"
 
 using namespace cell;
@@ -61,12 +62,13 @@ struct TempDeploy {
     static int n = 0;
     return n;
   }
-  void replace(const std::string& from, const std::string& to) const {
-    std::string text = read(config);
-    const auto at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-    std::ofstream(config, std::ios::binary) << text;
+  /// The configuration's value at `path` set to `value` (cell/core/config_edit.hpp).
+  void set(const std::string& path, const std::string& value) const {
+    cell::set_config_value_in_file(config, path, value);
+  }
+  /// The key at `path` renamed (a misspelt key).
+  void rename(const std::string& path, const std::string& name) const {
+    std::ofstream(config, std::ios::binary) << cell::rename_config_key(read(config), path, name, config);
   }
 };
 
@@ -181,7 +183,7 @@ TEST(CalibrationProcedure, AfterCalibrationTheWrenchIsPerpendicularToTheRuler) {
 
 TEST(CalibrationProcedure, RejectsBadParametersNamingTheField) {
   TempDeploy copy;
-  copy.replace("contact_force: 4.0", "contact_force: 0.5");
+  copy.set("calibration.contact_force", "0.5");
   try {
     options_of(copy.config);
     FAIL() << "a contact force below 1 N was accepted";
@@ -189,10 +191,10 @@ TEST(CalibrationProcedure, RejectsBadParametersNamingTheField) {
     EXPECT_NE(std::string(e.what()).find("calibration.contact_force"), std::string::npos) << e.what();
   }
   TempDeploy relation;
-  relation.replace("backoff: 0.01 ", "backoff: 0.03 ");
+  relation.set("calibration.backoff", "0.03");
   EXPECT_THROW(options_of(relation.config), ConfigError);
   TempDeploy unknown;
-  unknown.replace("passes: 2", "pases: 2");
+  unknown.rename("calibration.passes", "pases");
   EXPECT_THROW(options_of(unknown.config), ConfigError);
   ProcedureOptions o = options_of(config_path());
   o.points = 2;
@@ -202,7 +204,7 @@ TEST(CalibrationProcedure, RejectsBadParametersNamingTheField) {
 TEST(CalibrationProcedure, ARulerNotWhereToldFailsAtTheFirstPointAndStopsTheRobot) {
   // told 60 mm nearer the robot than it is: the guarded move runs its max_travel out
   TempDeploy copy;
-  copy.replace("ruler_point: [0.545, 0.010]", "ruler_point: [0.485, 0.010]");
+  copy.set("calibration.ruler_point", "[0.485, 0.010]");
   const CellConfig config = cell_config_from_file(copy.config);
   InProcessCell cell(config);
   cell.reset(kSeed);
@@ -252,14 +254,14 @@ TEST(CellCalibrateSimulate, BadInputIsRejectedAndNothingWritten) {
   TempDeploy target;
   const std::string before = read(target.config);
   TempDeploy misplaced;
-  misplaced.replace("ruler_point: [0.545, 0.010]", "ruler_point: [0.485, 0.010]");
+  misplaced.set("calibration.ruler_point", "[0.485, 0.010]");
   EXPECT_EQ(run_cli("--simulate " + misplaced.config + " --write-config " + target.config, nullptr, target.dir), 2);
   EXPECT_EQ(run_cli("--simulate " + config_path() + " --points 2 --write-config " + target.config, nullptr, target.dir),
             2);
   EXPECT_EQ(run_cli("--simulate " + config_path() + " --seed -1", nullptr, target.dir), 2);
   EXPECT_EQ(run_cli("--simulate " + config_path() + " --contacts x.csv", nullptr, target.dir), 2);
   TempDeploy bad_field;
-  bad_field.replace("passes: 2", "passes: 3");
+  bad_field.set("calibration.passes", "3");
   EXPECT_EQ(run_cli("--simulate " + bad_field.config + " --write-config " + target.config, nullptr, target.dir), 2);
   EXPECT_EQ(read(target.config), before);
 }

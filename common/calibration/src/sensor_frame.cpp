@@ -1,23 +1,17 @@
 #include "cell/calibration/sensor_frame.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-#include <yaml-cpp/yaml.h>
-
 #include <Eigen/Eigenvalues>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 
-#include "cell/core/atomic_file.hpp"
 #include "cell/core/config.hpp"
+#include "cell/core/config_edit.hpp"
 
 namespace cell::calibration {
 namespace {
@@ -237,155 +231,32 @@ std::string to_text(const SensorFrameReport& r) {
 // ---- the configuration writer
 
 namespace {
-// The edited text must read back as the new value. Returns it.
-std::string read_back(const std::string& out, double alpha_deg, const std::string& field) {
-  try {
-    const YAML::Node root = YAML::Load(out);
-    const double back = root["sensor"]["sensor_yaw_deg"].as<double>();
-    if (std::abs(back - alpha_deg) > 1e-6) throw ConfigError(field + "reads back as " + number_text(back));
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(field + "the edited file does not read back: " + e.what());
-  }
-  return out;
+constexpr const char* kYawPath = "sensor.sensor_yaw_deg";
+
+std::string yaw_text(double alpha_deg, const std::string& origin) {
+  if (!std::isfinite(alpha_deg) || alpha_deg < -180.0 || alpha_deg > 180.0)
+    throw ConfigError(origin + ": " + kYawPath + ": expected a number in [-180, 180], got " + number_text(alpha_deg));
+  char text[64];
+  std::snprintf(text, sizeof text, "%.6f", alpha_deg);
+  return std::string(text) == "-0.000000" ? "0.000000" : text;
+}
+
+// A variant that starts from a base (cell/core/config.hpp) may not set the sensor's yaw at
+// all: the calibrated value is then added to it, overriding the base's.
+ConfigEdit yaw_edit() {
+  ConfigEdit e;
+  e.if_missing = ConfigEdit::IfMissing::add_in_variant;
+  e.added_comment = "  # written by cell-calibrate (overrides the base's)";
+  return e;
 }
 }  // namespace
 
 std::string set_sensor_yaw_in_text(const std::string& text, double alpha_deg, const std::string& origin) {
-  const std::string field = origin + ": sensor.sensor_yaw_deg: ";
-  if (!std::isfinite(alpha_deg) || alpha_deg < -180.0 || alpha_deg > 180.0)
-    throw ConfigError(field + "expected a number in [-180, 180], got " + number_text(alpha_deg));
-  YAML::Node parsed;
-  try {
-    parsed = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(origin + ": not valid YAML, not edited: " + e.what());
-  }
-
-  // lines, each without its '\n' ('\r' of a CRLF file stays in the line and is kept)
-  std::vector<std::string> lines = split(text, '\n');
-  auto body = [](const std::string& l) { return (!l.empty() && l.back() == '\r') ? l.substr(0, l.size() - 1) : l; };
-  auto is_blank_or_comment = [](const std::string& l) {
-    const auto b = l.find_first_not_of(" \t\r");
-    return b == std::string::npos || l[b] == '#';
-  };
-
-  // the top-level `sensor:` line, exactly once
-  std::vector<std::size_t> sections;
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    const std::string l = body(lines[i]);
-    if (l.compare(0, 7, "sensor:") != 0) continue;
-    const std::string rest = trim(l.substr(7));
-    if (rest.empty() || rest[0] == '#') sections.push_back(i);
-  }
-  // A variant that starts from a base (cell/core/config.hpp) may not set the sensor's yaw
-  // at all: the calibrated value is then added to it, overriding the base's.
-  const bool has_base = parsed.IsMap() && parsed["base"];
-  char value_text[64];
-  std::snprintf(value_text, sizeof value_text, "%.6f", alpha_deg);
-  std::string value = value_text;
-  if (value == "-0.000000") value = "0.000000";
-  const std::string added_comment = "  # written by cell-calibrate (overrides the base's)";
-  const auto joined = [](const std::vector<std::string>& ls) {
-    std::string out;
-    for (std::size_t k = 0; k < ls.size(); ++k) out += (k ? "\n" : "") + ls[k];
-    return out;
-  };
-  if (sections.empty() && has_base) {
-    // after the last line with content, so a final newline stays the last character
-    std::size_t at = lines.size();
-    while (at > 0 && body(lines[at - 1]).empty()) --at;
-    const bool crlf = !lines.empty() && !lines[0].empty() && lines[0].back() == '\r';
-    const std::string eol = crlf ? "\r" : "";
-    lines.insert(lines.begin() + at, {eol, "sensor:" + eol, "  sensor_yaw_deg: " + value + added_comment + eol});
-    return read_back(joined(lines), alpha_deg, field);
-  }
-  if (sections.size() != 1)
-    throw ConfigError(origin +
-                      ": expected exactly one top-level 'sensor:' section (block "
-                      "mapping), found " +
-                      std::to_string(sections.size()));
-
-  // the section's lines: up to the next line starting in column 0 (comments aside)
-  std::size_t end = sections[0] + 1;
-  while (end < lines.size()) {
-    const std::string l = body(lines[end]);
-    if (!l.empty() && l[0] != ' ' && l[0] != '\t' && l[0] != '#') break;
-    ++end;
-  }
-  std::size_t indent = std::string::npos;
-  std::vector<std::size_t> hits;
-  for (std::size_t i = sections[0] + 1; i < end; ++i) {
-    const std::string l = body(lines[i]);
-    if (is_blank_or_comment(l)) continue;
-    const std::size_t lead = l.find_first_not_of(" \t");
-    if (indent == std::string::npos) indent = lead;
-    if (lead != indent) continue;  // deeper: a child of another key
-    const std::string key = "sensor_yaw_deg";
-    if (l.compare(lead, key.size(), key) != 0) continue;
-    const std::size_t after = l.find_first_not_of(" \t", lead + key.size());
-    if (after != std::string::npos && l[after] == ':') hits.push_back(i);
-  }
-  if (hits.empty() && has_base) {
-    const bool crlf = !lines[sections[0]].empty() && lines[sections[0]].back() == '\r';
-    const std::size_t lead = indent == std::string::npos ? 2 : indent;
-    lines.insert(lines.begin() + sections[0] + 1,
-                 std::string(lead, ' ') + "sensor_yaw_deg: " + value + added_comment + (crlf ? "\r" : ""));
-    return read_back(joined(lines), alpha_deg, field);
-  }
-  if (hits.size() != 1)
-    throw ConfigError(field + "expected the key exactly once in the sensor section, found " +
-                      std::to_string(hits.size()));
-
-  // replace the value, keep the comment (in its column if the new value fits)
-  const std::size_t i = hits[0];
-  const bool cr = !lines[i].empty() && lines[i].back() == '\r';
-  const std::string l = body(lines[i]);
-  const std::size_t colon = l.find(':', l.find("sensor_yaw_deg"));
-  std::size_t comment = std::string::npos;
-  for (std::size_t k = colon + 1; k < l.size(); ++k)
-    if (l[k] == '#' && (l[k - 1] == ' ' || l[k - 1] == '\t')) {
-      comment = k;
-      break;
-    }
-  const std::string value_part =
-      l.substr(colon + 1, comment == std::string::npos ? std::string::npos : comment - colon - 1);
-  if (trim(value_part).empty()) throw ConfigError(field + "the key has no value on its line, not edited");
-  const std::size_t value_start = l.find_first_not_of(" \t", colon + 1);
-  std::string edited = l.substr(0, value_start) + value;
-  if (comment != std::string::npos) {
-    const std::size_t pad = edited.size() < comment ? comment - edited.size() : 1;
-    edited += std::string(pad, ' ') + l.substr(comment);
-  }
-  lines[i] = edited + (cr ? "\r" : "");
-
-  return read_back(joined(lines), alpha_deg, field);
+  return set_config_value(text, kYawPath, yaw_text(alpha_deg, origin), origin, yaw_edit());
 }
 
 void write_sensor_yaw(const std::string& config_path, double alpha_deg) {
-  namespace fs = std::filesystem;
-  // replace the file a symbolic link points to, not the link
-  std::error_code ec;
-  const fs::path target = fs::canonical(config_path, ec);
-  if (ec) throw ConfigError(config_path + ": cannot open: " + ec.message());
-
-  std::string text;
-  {
-    std::ifstream in(target, std::ios::binary);
-    if (!in) throw ConfigError(config_path + ": cannot open: " + std::strerror(errno));
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (in.bad()) throw ConfigError(config_path + ": read error");
-    text = s.str();
-  }
-  const std::string out = set_sensor_yaw_in_text(text, alpha_deg, config_path);
-
-  struct stat st {};
-  if (::stat(target.c_str(), &st) != 0) throw ConfigError(config_path + ": cannot stat: " + std::strerror(errno));
-  try {
-    write_file_atomically(target.string(), out, st.st_mode);
-  } catch (const AtomicWriteError& e) {
-    throw ConfigError(config_path + " (" + e.what() + ")");
-  }
+  set_config_value_in_file(config_path, kYawPath, yaw_text(alpha_deg, config_path), yaw_edit());
 }
 
 }  // namespace cell::calibration

@@ -10,6 +10,7 @@
 #include <ostream>
 #include <random>
 
+#include "cell/core/config_edit.hpp"
 #include "unit_support.hpp"
 
 namespace cell {
@@ -252,22 +253,19 @@ TEST(ScaraGeometryFromConfig, RejectsQminNotBelowQmax) {
 }
 
 TEST(ScaraGeometryFromConfig, RejectsBadValuesNamingTheField) {
-  std::string text = kRobot;
-  text.replace(text.find("elbow: left"), 11, "elbow: up");
+  std::string text = cell::set_config_value(kRobot, "robot.elbow", "up", "cell.yaml");
   std::string msg = test::error_of<ConfigError>(
       [&] { scara_geometry_from_config(ConfigNode::parse(text, "cell.yaml").section("robot")); });
   EXPECT_CONTAINS(msg, "cell.yaml: robot.elbow");
   EXPECT_CONTAINS(msg, "right, left");
 
-  text = kRobot;
-  text.replace(text.find("l2: 0.35"), 8, "l2: 3.5");
+  text = cell::set_config_value(kRobot, "robot.l2", "3.5", "cell.yaml");
   msg = test::error_of<ConfigError>(
       [&] { scara_geometry_from_config(ConfigNode::parse(text, "cell.yaml").section("robot")); });
   EXPECT_CONTAINS(msg, "cell.yaml: robot.l2");
   EXPECT_CONTAINS(msg, "[0.05, 2]");
 
-  text = kRobot;
-  text.replace(text.find("qd_max: [7.3, 11.5, 1.1, 41.9]"), 30, "qd_max: [7.3, 11.5, 1.1]");
+  text = cell::set_config_value(kRobot, "robot.qd_max", "[7.3, 11.5, 1.1]", "cell.yaml");
   msg = test::error_of<ConfigError>(
       [&] { scara_geometry_from_config(ConfigNode::parse(text, "cell.yaml").section("robot")); });
   EXPECT_CONTAINS(msg, "cell.yaml: robot.qd_max");

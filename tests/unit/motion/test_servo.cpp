@@ -10,6 +10,7 @@
 #include <limits>
 #include <ostream>
 
+#include "cell/core/config_edit.hpp"
 #include "unit_support.hpp"
 
 namespace cell::motion {
@@ -676,13 +677,11 @@ motion:
   EXPECT_DOUBLE_EQ(c.state_timeout, 0.02);
   EXPECT_DOUBLE_EQ(c.workspace.x_min, 0.2);
   EXPECT_DOUBLE_EQ(c.workspace.z_max, 0.25);
-  std::string bad = text;
-  bad.replace(bad.find("command_timeout: 0.02"), 21, "command_timeout: 0.0015");
+  std::string bad = cell::set_config_value(text, "motion.command_timeout", "0.0015", "cell.yaml");
   const std::string msg = test::error_of<ConfigError>(
       [&] { servo_config_from_config(ConfigNode::parse(bad, "cell.yaml").section("motion")); });
   EXPECT_CONTAINS(msg, "cell.yaml: motion.command_timeout");
-  bad = text;
-  bad.replace(bad.find("z: [0.03, 0.25]"), 15, "z: [0.25, 0.03]");
+  bad = cell::set_config_value(text, "motion.workspace.z", "[0.25, 0.03]", "cell.yaml");
   EXPECT_CONTAINS(test::error_of<ConfigError>(
                       [&] { servo_config_from_config(ConfigNode::parse(bad, "cell.yaml").section("motion")); }),
                   "cell.yaml: motion.workspace.z");
