@@ -420,7 +420,7 @@ TEST_F(CellctlTest, BadUsageExitsWith2) {
         std::string("latency no/such/topic --wait 0.5"), std::string("topics --wait -1"), std::string("record"),
         std::string("record x.sqlite --topics no/such/topic --wait 0.5"),
         "record " + log_dir() + "/x.mcap --format parquet", "play " + missing, std::string("play"),
-        "play " + missing + " --rate 0", std::string("bogus-command")}) {
+        "play " + missing + " --rate 0", std::string("bridge --address nowhere"), std::string("bogus-command")}) {
     const CtlResult r = cellctl(domain_, args);
     EXPECT_EQ(r.code, 2) << "cellctl " << args << ":\n" << r.out;
     EXPECT_NE(r.out.find("cellctl: "), std::string::npos) << "cellctl " << args << ":\n" << r.out;

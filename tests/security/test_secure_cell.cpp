@@ -259,6 +259,20 @@ TEST_F(SecureCell, TheMonitorReadsTheRobotStateButCannotRequestATask) {
   std::string out;
   EXPECT_EQ(cellctl({"task", "move", "x=0.55", "y=0", "z=0.12", "theta=0"}, out), 2) << out;
   EXPECT_NE(out.find("identity 'monitor' may not be permitted to publish cell/task/request"), std::string::npos) << out;
+  // the Foxglove bridge: a monitor serves the topics, but relays no task request
+  EXPECT_EQ(cellctl({"bridge", "--port", "0", "--allow-publish"}, out), 2) << out;
+  EXPECT_NE(out.find("identity 'monitor' may not be permitted to publish cell/task/request"), std::string::npos) << out;
+  const std::string log = test::test_log_dir() + "/bridge.log";
+  ChildProcess bridge("cellctl",
+                      {std::string(CELL_SERVICES_DIR) + "/cellctl", "--domain", std::to_string(procs_->domain()),
+                       "--identity", "monitor", "bridge", "--port", "0"},
+                      {}, log);
+  EXPECT_TRUE(
+      test::wait_until([&] { return read_file(log).find("clients may not publish") != std::string::npos; }, 30s))
+      << read_file(log);
+  EXPECT_TRUE(bridge.running()) << read_file(log);
+  const int st = bridge.stop(SIGTERM);
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << "the monitor's bridge did not stop cleanly: " << read_file(log);
 }
 
 // ---- a service refuses to start on bad security files: exit 2, the file and reason named

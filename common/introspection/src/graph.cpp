@@ -71,7 +71,7 @@ Graph::Graph(int domain, const std::string& name, const std::string& profiles_pa
                              "' has no participant profile 'cell_participant'");
   qos.name(name);
   // DDS-Security as every participant of the cell has it (CELL_SECURITY_DIR, CELL_IDENTITY)
-  cell::dds::configure_security(qos, profiles_path, name);
+  identity_ = cell::dds::configure_security(qos, profiles_path, name);
   // TypeLookup: the client completes remote types; the server lets others read the types
   // we publish (play). Fast DDS 2.9 has no XML for these, so they are set here.
   qos.wire_protocol().builtin.typelookup_config.use_client = true;

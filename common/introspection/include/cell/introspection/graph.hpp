@@ -70,6 +70,8 @@ class Graph : private fdds::DomainParticipantListener {
 
   fdds::DomainParticipant* participant() { return participant_; }
   fdds::Publisher* publisher() { return publisher_; }
+  /// The DDS-Security identity in use; empty when security is off.
+  const std::string& identity() const { return identity_; }
   fdds::Subscriber* subscriber() { return subscriber_; }
 
   /// Names of the remote participants now alive.
@@ -85,6 +87,7 @@ class Graph : private fdds::DomainParticipantListener {
   ResolvedType resolve(const TopicInfo& topic, std::chrono::milliseconds timeout);
 
  private:
+  std::string identity_;
   struct Endpoint {
     std::string topic, type_name, participant;
     bool writer = false, reliable = false, transient_local = false;
