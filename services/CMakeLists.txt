@@ -21,8 +21,18 @@ target_link_libraries(cellctl PRIVATE cell::control cell::dds cell::dds_convert 
 cell_service(cell-learn cell-learn/main.cpp)
 target_link_libraries(cell-learn PRIVATE cell::learning cell::dds cell::dds_convert)
 
-cell_service(cell-bench cell-bench/main.cpp)
-target_link_libraries(cell-bench PRIVATE cell::dds cell::foxglove)
+# cell-bench's parts free of DDS (figures and statistics, cyclictest's output, JSON, the text
+# table, the derived profiles): a library of their own, which the unit tests link too
+# (tests/unit/bench)
+add_library(cell_bench_core STATIC cell-bench/statistics.cpp cell-bench/cyclictest.cpp cell-bench/json.cpp
+            cell-bench/table.cpp cell-bench/profiles.cpp)
+target_include_directories(cell_bench_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cell_bench_core PRIVATE cell::warnings)
+target_compile_features(cell_bench_core PUBLIC cxx_std_17)
+add_library(cell::bench_core ALIAS cell_bench_core)
+
+cell_service(cell-bench cell-bench/main.cpp cell-bench/ping_pong.cpp)
+target_link_libraries(cell-bench PRIVATE cell::bench_core cell::dds cell::foxglove)
 
 # What needs the simulator (CELL_WITH_MUJOCO): cell-sim; cell-calibrate, whose --simulate
 # runs the procedure in process; cell-eval.

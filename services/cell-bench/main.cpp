@@ -32,11 +32,15 @@
 // two profile files with the same names cannot be used by one process); the parent never
 // touches DDS. Every process started is stopped (SIGTERM, then SIGKILL after 5 s), also on
 // SIGINT/SIGTERM or an error; children get PR_SET_PDEATHSIG so that they never outlive us.
+//
+// The parts, a file each: statistics.hpp (the figures and their statistics), cyclictest.hpp
+// (running it and reading its histogram), json.hpp (--json), table.hpp (the text table),
+// profiles.hpp (the derived DDS profiles), all five free of DDS, in cell_bench_core
+// (services/CMakeLists.txt) and unit-tested in tests/unit/bench; ping_pong.hpp (the
+// latency floor). Here: the runs of the cell and the wiring.
 
-#include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
-#include <sys/stat.h>
 #include <sys/utsname.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -44,11 +48,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
-#include <climits>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -72,10 +73,16 @@
 #include "cell/dds/task_client.hpp"
 #include "cell/dds/topics.hpp"
 #include "cellPubSubTypes.h"
-
-extern char** environ;
+#include "cyclictest.hpp"
+#include "json.hpp"
+#include "period.hpp"
+#include "ping_pong.hpp"
+#include "profiles.hpp"
+#include "statistics.hpp"
+#include "table.hpp"
 
 using namespace cell;
+using namespace cell::bench;
 namespace fs = std::filesystem;
 
 namespace {
@@ -111,113 +118,6 @@ const char* kUsage =
     "  --json                print every figure as one JSON object on stdout (table on stderr)\n"
     "  --quiet               no progress on stderr\n"
     "exit code: 0 measured (targets met or not), 1 measurement failed, 2 usage";
-
-constexpr int64_t kPeriodNs = 1000000;  // every loop of the cell runs at 1 kHz
-constexpr int64_t kLateNs = 1000000;    // a cycle more than 1 ms late is counted apart
-
-// =======================================================================================
-// figures: an ordered list of (dotted key, value), passed from the per-transport child to
-// the parent through a text file, printed as a table and as JSON
-
-using Figures = std::vector<std::pair<std::string, double>>;
-
-double get(const Figures& f, const std::string& key, double fallback = NAN) {
-  for (const auto& [k, v] : f)
-    if (k == key) return v;
-  return fallback;
-}
-
-void write_figures(const Figures& f, const std::string& path) {
-  std::ofstream out(path);
-  out.precision(17);
-  for (const auto& [k, v] : f) out << k << ' ' << v << '\n';
-}
-
-Figures read_figures(const std::string& path) {
-  Figures f;
-  std::ifstream in(path);
-  std::string k, v;
-  while (in >> k >> v) f.emplace_back(k, std::strtod(v.c_str(), nullptr));
-  return f;
-}
-
-struct Stats {
-  size_t n = 0;
-  double p50 = NAN, p90 = NAN, p99 = NAN, p999 = NAN, max = NAN, min = NAN, mean = NAN;
-};
-
-/// Percentiles (nearest rank) of `v` [any unit]; sorts a copy.
-Stats stats_of(std::vector<double> v) {
-  Stats s;
-  s.n = v.size();
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  auto at = [&](double q) {
-    size_t i = static_cast<size_t>(std::ceil(q * double(v.size())));
-    return v[std::min(v.size() - 1, i == 0 ? 0 : i - 1)];
-  };
-  s.p50 = at(0.5);
-  s.p90 = at(0.9);
-  s.p99 = at(0.99);
-  s.p999 = at(0.999);
-  s.max = v.back();
-  s.min = v.front();
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean = sum / double(v.size());
-  return s;
-}
-
-void set_figure(Figures& f, const std::string& key, double value) {
-  for (auto& [k, v] : f)
-    if (k == key) {
-      v = value;
-      return;
-    }
-  f.emplace_back(key, value);
-}
-
-/// The targets of issue 7, from the figures' ratios (so that a median's targets follow from
-/// its medians).
-void set_targets(Figures& f) {
-  set_figure(f, "target.end_to_end_p50_le_2.5x", get(f, "end_to_end.ratio_p50") <= 2.5 ? 1 : 0);
-  set_figure(f, "target.end_to_end_p99_le_3x", get(f, "end_to_end.ratio_p99") <= 3.0 ? 1 : 0);
-  for (const char* l : {"sim", "motion", "sensor"})
-    set_figure(f, std::string("target.loop_") + l + "_p99_le_1.5x",
-               get(f, std::string("loop.") + l + ".ratio_p99") <= 1.5 ? 1 : 0);
-  set_figure(f, "target.others_cpu_lt_30pct", get(f, "cpu.others_total_pct") < 30.0 ? 1 : 0);
-}
-
-/// Figure by figure, the median over `rounds` of the rounds that have it (the lower one for
-/// an even count), in order of first appearance; "ok" is the worst round's, and the targets
-/// are set again from the medians.
-Figures median_figures(const std::vector<Figures>& rounds) {
-  Figures out;
-  for (const auto& r : rounds)
-    for (const auto& [key, unused] : r) {
-      if (key.rfind("target.", 0) == 0 || !std::isnan(get(out, key))) continue;
-      std::vector<double> v;
-      for (const auto& other : rounds) {
-        const double x = get(other, key);
-        if (!std::isnan(x)) v.push_back(x);
-      }
-      if (v.empty()) continue;
-      const Stats s = stats_of(v);  // nearest-rank p50: the lower median for an even count
-      out.emplace_back(key, key == "ok" ? s.min : s.p50);
-    }
-  set_targets(out);
-  return out;
-}
-
-void add_stats(Figures& f, const std::string& key, const Stats& s) {
-  f.emplace_back(key + ".n", double(s.n));
-  f.emplace_back(key + ".p50_us", s.p50);
-  f.emplace_back(key + ".p90_us", s.p90);
-  f.emplace_back(key + ".p99_us", s.p99);
-  f.emplace_back(key + ".p99.9_us", s.p999);
-  f.emplace_back(key + ".max_us", s.max);
-  f.emplace_back(key + ".mean_us", s.mean);
-}
 
 // =======================================================================================
 // processes
@@ -269,215 +169,6 @@ std::string find_in_path(const std::string& exe) {
   while (std::getline(in, d, ':'))
     if (!d.empty() && access((d + "/" + exe).c_str(), X_OK) == 0) return d + "/" + exe;
   return {};
-}
-
-// =======================================================================================
-// cyclictest
-
-struct Cyclictest {
-  bool ok = false;
-  std::string error;
-  Stats lateness;  // [us] wake-up latency with respect to the deadline
-  uint64_t late_1ms = 0, overflows = 0;
-};
-
-/// Parses cyclictest's histogram output (-h): "NNNNNN CCCCCC" lines [us, count].
-Cyclictest parse_cyclictest(const std::string& path) {
-  Cyclictest c;
-  std::ifstream in(path);
-  std::string line;
-  std::vector<double> v;
-  double max_reported = NAN;
-  while (std::getline(in, line)) {
-    if (line.rfind("# Max Latencies:", 0) == 0) max_reported = std::strtod(line.c_str() + 16, nullptr);
-    if (line.rfind("# Histogram Overflows:", 0) == 0) c.overflows = std::strtoull(line.c_str() + 22, nullptr, 10);
-    if (line.empty() || line[0] == '#') continue;
-    unsigned long us = 0, count = 0;
-    if (std::sscanf(line.c_str(), "%lu %lu", &us, &count) != 2) continue;
-    for (unsigned long i = 0; i < count; ++i) v.push_back(double(us));
-    if (us > 1000) c.late_1ms += count;
-  }
-  for (uint64_t i = 0; i < c.overflows; ++i) v.push_back(std::isnan(max_reported) ? 1e9 : max_reported);
-  c.late_1ms += c.overflows;
-  c.lateness = stats_of(v);
-  if (!std::isnan(max_reported)) c.lateness.max = max_reported;
-  c.ok = c.lateness.n > 0;
-  if (!c.ok) c.error = "no histogram in " + path;
-  return c;
-}
-
-/// Field by field, the median (the lower one for an even count) of the rounds that measured.
-Cyclictest median_cyclictest(const std::vector<Cyclictest>& rounds) {
-  std::vector<const Cyclictest*> ok;
-  for (const auto& c : rounds)
-    if (c.ok) ok.push_back(&c);
-  if (ok.empty()) return rounds.empty() ? Cyclictest{} : rounds.front();
-  auto median = [&](auto field) {
-    std::vector<double> v;
-    for (const Cyclictest* c : ok) v.push_back(double(field(*c)));
-    return stats_of(v).p50;
-  };
-  // the fields the table and the figures print
-  Cyclictest m = *ok.front();
-  m.lateness.n = size_t(median([](const Cyclictest& c) { return c.lateness.n; }));
-  m.lateness.p50 = median([](const Cyclictest& c) { return c.lateness.p50; });
-  m.lateness.p99 = median([](const Cyclictest& c) { return c.lateness.p99; });
-  m.lateness.max = median([](const Cyclictest& c) { return c.lateness.max; });
-  m.late_1ms = uint64_t(median([](const Cyclictest& c) { return c.late_1ms; }));
-  return m;
-}
-
-std::vector<std::string> cyclictest_args(const std::string& exe, long loops) {
-  // SCHED_OTHER (no -p), like the services by default; one thread; 1 kHz; histogram to 20 ms
-  return {exe, "-q", "-t1", "-i1000", "-l", std::to_string(loops), "-h", "20000"};
-}
-
-void add_cyclictest(Figures& f, const std::string& key, const Cyclictest& c) {
-  f.emplace_back(key + ".n", double(c.lateness.n));
-  f.emplace_back(key + ".p50_us", c.lateness.p50);
-  f.emplace_back(key + ".p99_us", c.lateness.p99);
-  f.emplace_back(key + ".max_us", c.lateness.max);
-  f.emplace_back(key + ".late_1ms", double(c.late_1ms));
-}
-
-// =======================================================================================
-// profiles
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-/// From the cell's profiles: every transport descriptor, its use and the initial peers
-/// replaced by Fast DDS's shared-memory transport; the QoS (data sharing included) unchanged.
-std::string shm_profiles(std::string xml) {
-  const auto erase_blocks = [&xml](const std::string& open, const std::string& close) {
-    for (size_t pos; (pos = xml.find(open)) != std::string::npos;) {
-      const size_t end = xml.find(close, pos);
-      if (end == std::string::npos) throw std::runtime_error("the DDS profiles have an unclosed " + open);
-      size_t line = xml.rfind('\n', pos);
-      line = line == std::string::npos ? pos : line;
-      xml.erase(line, end + close.size() - line);
-    }
-  };
-  erase_blocks("<transport_descriptor>", "</transport_descriptor>");
-  erase_blocks("<initialPeersList>", "</initialPeersList>");
-  erase_blocks("<metatrafficUnicastLocatorList>", "</metatrafficUnicastLocatorList>");
-  const auto replace_between = [&xml](const std::string& open, const std::string& close, const std::string& text) {
-    const size_t at = xml.find(open);
-    const size_t end = at == std::string::npos ? at : xml.find(close, at);
-    if (end == std::string::npos) throw std::runtime_error("the DDS profiles have no " + open + " ... " + close);
-    xml.replace(at + open.size(), end - at - open.size(), text);
-  };
-  replace_between("<transport_descriptors>", "</transport_descriptors>",
-                  "\n      <transport_descriptor>\n        <transport_id>shm</transport_id>\n"
-                  "        <type>SHM</type>\n      </transport_descriptor>\n    ");
-  replace_between("<userTransports>", "</userTransports>", "\n          <transport_id>shm</transport_id>\n        ");
-  const std::string note =
-      "<!-- generated by cell-bench from the cell's profiles: their transports replaced by shared\n"
-      "     memory, the QoS unchanged -->\n";
-  const size_t root = xml.find("<dds");
-  xml.insert(root == std::string::npos ? 0 : root, note);
-  return xml;
-}
-
-// =======================================================================================
-// ping-pong
-
-constexpr const char* kPingTopic = "bench/ping";  // Wrench, stream profiles
-constexpr const char* kPongTopic = "bench/pong";  // MotionCommand, command profiles
-
-/// --pingpong-peer: answers every ping at once with a pong carrying the ping's seq, the
-/// moment it took it (header.stamp_ns) and how long it took to answer (pose[0], ns).
-int run_peer(int domain, const std::string& profiles) {
-  cell::dds::Participant p(domain, "cell-bench-peer", profiles);
-  cell::dds::Reader<msg::WrenchPubSubType> pings(p, kPingTopic, qos::kStreamReader);
-  cell::dds::Writer<msg::MotionCommandPubSubType> pongs(p, kPongTopic, qos::kCommandWriter);
-  msg::Wrench ping;
-  msg::MotionCommand pong;
-  uint64_t seq = 0;
-  while (!stop_requested() && getppid() != 1) {
-    if (!pings.wait(std::chrono::milliseconds(100))) continue;
-    while (pings.take(ping)) {
-      const int64_t rx = realtime_ns();
-      pong.header().seq(++seq);
-      pong.answers_wrench_seq(ping.header().seq());
-      pong.header().stamp_ns(rx);
-      pong.kind(msg::COMMAND_TWIST);
-      pong.pose()[0] = double(realtime_ns() - rx);
-      pongs.write(pong);
-    }
-  }
-  return 0;
-}
-
-struct PingPong {
-  std::vector<double> one_hop, back_hop, two_hop;  // [us]
-  uint64_t lost = 0;
-  std::string error;
-};
-
-PingPong ping_pong(cell::dds::Participant& p, const std::string& exe, const std::string& profiles, int count,
-                   const std::string& log) {
-  PingPong r;
-  cell::dds::Writer<msg::WrenchPubSubType> pings(p, kPingTopic, qos::kStreamWriter);
-  cell::dds::Reader<msg::MotionCommandPubSubType> pongs(p, kPongTopic, qos::kCommandReader);
-  cell::ChildProcess peer("pingpong-peer",
-                          {exe, "--pingpong-peer", "--domain", std::to_string(p.domain()), "--profiles", profiles}, {},
-                          log);
-  msg::Wrench ping;
-  msg::MotionCommand pong;
-  uint64_t seq = 0;
-  PeriodicTimer timer(kPeriodNs);
-  // one exchange: true if its pong came back within 20 ms
-  auto exchange = [&](bool record) {
-    ping.header().seq(++seq);
-    const int64_t sent = realtime_ns();
-    ping.header().stamp_ns(sent);
-    pings.write(ping);
-    const int64_t until = monotonic_ns() + 20 * kPeriodNs;
-    while (monotonic_ns() < until) {
-      if (!pongs.wait(std::chrono::milliseconds(20))) continue;
-      while (pongs.take(pong)) {
-        if (pong.answers_wrench_seq() != seq) continue;
-        const int64_t back = realtime_ns();
-        if (record) {
-          r.one_hop.push_back(double(pong.header().stamp_ns() - sent) * 1e-3);
-          r.back_hop.push_back(double(back - pong.header().stamp_ns() - int64_t(pong.pose()[0])) * 1e-3);
-          r.two_hop.push_back(double(back - sent) * 1e-3);
-        }
-        return true;
-      }
-    }
-    return false;
-  };
-  // warm up: until 200 exchanges in a row came back (discovery done both ways)
-  int in_a_row = 0;
-  const int64_t give_up = monotonic_ns() + 20000 * kPeriodNs;
-  while (in_a_row < 200 && !stop_requested()) {
-    if (monotonic_ns() > give_up || !peer.running()) {
-      r.error = "ping-pong peer not answering (see " + log + ")";
-      return r;
-    }
-    if (pings.matched() == 0 || pongs.matched() == 0) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      continue;
-    }
-    timer.wait();
-    in_a_row = exchange(false) ? in_a_row + 1 : 0;
-  }
-  r.one_hop.reserve(size_t(count));
-  r.back_hop.reserve(size_t(count));
-  r.two_hop.reserve(size_t(count));
-  for (int i = 0; i < count && !stop_requested(); ++i) {
-    timer.wait();
-    if (!exchange(true)) ++r.lost;
-  }
-  peer.stop();
-  return r;
 }
 
 // =======================================================================================
@@ -882,177 +573,7 @@ int run_transport(const TransportOptions& o) {
 }
 
 // =======================================================================================
-// output
-
-std::string fmt(double v, int prec = 1) {
-  if (std::isnan(v)) return "-";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
-
-void print_table(std::ostream& out, const std::map<std::string, Figures>& runs, const std::vector<std::string>& order,
-                 const Cyclictest& idle, const std::string& machine) {
-  out << "\ncell-bench on " << machine << "\n";
-  out << "cyclictest (1 kHz, SCHED_OTHER, idle): p50 " << fmt(idle.lateness.p50, 0) << " us, p99 "
-      << fmt(idle.lateness.p99, 0) << " us, max " << fmt(idle.lateness.max, 0) << " us, " << idle.late_1ms << " of "
-      << idle.lateness.n << " wake-ups > 1 ms late\n\n";
-  char line[512];
-  std::snprintf(line, sizeof line, "%-50s", "figure [us]");
-  out << line;
-  for (const auto& t : order) {
-    std::snprintf(line, sizeof line, " | %10s %7s", t.c_str(), "x floor");
-    out << line;
-  }
-  out << "\n" << std::string(50 + order.size() * 21, '-') << "\n";
-  struct Row {
-    std::string label, key, ratio_key;
-    int prec;
-  };
-  const std::vector<Row> rows = {
-      {"floor one hop (Wrench) p50", "floor.one_hop.p50_us", "", 1},
-      {"floor one hop (Wrench) p99", "floor.one_hop.p99_us", "", 1},
-      {"floor two hops (round trip) p50", "floor.two_hop.p50_us", "", 1},
-      {"floor two hops (round trip) p99", "floor.two_hop.p99_us", "", 1},
-      {"end to end p50", "end_to_end.p50_us", "end_to_end.ratio_p50", 1},
-      {"end to end p90", "end_to_end.p90_us", "end_to_end.ratio_p90", 1},
-      {"end to end p99", "end_to_end.p99_us", "end_to_end.ratio_p99", 1},
-      {"end to end p99.9", "end_to_end.p99.9_us", "end_to_end.ratio_p99.9", 1},
-      {"end to end max", "end_to_end.max_us", "end_to_end.ratio_max", 0},
-      {"end to end samples", "end_to_end.n", "", 0},
-      {"sensor->controller p50 (sim->sensor->force)", "hop.sensor_to_controller.p50_us",
-       "hop.sensor_to_controller.ratio_p50", 1},
-      {"sensor->controller p99", "hop.sensor_to_controller.p99_us", "hop.sensor_to_controller.ratio_p99", 1},
-      {"controller compute p50", "hop.controller_compute.p50_us", "", 1},
-      {"controller compute p99", "hop.controller_compute.p99_us", "", 1},
-      {"controller->motion p50 (vs one hop)", "hop.controller_to_motion.p50_us", "hop.controller_to_motion.ratio_p50",
-       1},
-      {"controller->motion p99", "hop.controller_to_motion.p99_us", "hop.controller_to_motion.ratio_p99", 1},
-      {"commands superseded/missed (count)", "commands.superseded_or_missed", "", 0},
-  };
-  auto print_row = [&](const std::string& label, const std::string& key, const std::string& ratio_key, int prec) {
-    std::snprintf(line, sizeof line, "%-50s", label.c_str());
-    out << line;
-    for (const auto& t : order) {
-      const Figures& f = runs.at(t);
-      std::snprintf(line, sizeof line, " | %10s %7s", fmt(get(f, key), prec).c_str(),
-                    ratio_key.empty() ? "" : (fmt(get(f, ratio_key), 2) + "x").c_str());
-      out << line;
-    }
-    out << "\n";
-  };
-  for (const auto& r : rows) print_row(r.label, r.key, r.ratio_key, r.prec);
-  for (const char* l : {"sim", "motion", "sensor"}) {
-    const std::string k = std::string("loop.") + l;
-    print_row(std::string("loop ") + l + " |period-1ms| p50", k + ".p50_us", "", 1);
-    print_row(std::string("loop ") + l + " |period-1ms| p99 (vs cyclictest p99)", k + ".p99_us", k + ".ratio_p99", 1);
-    print_row(std::string("loop ") + l + " |period-1ms| max", k + ".max_us", "", 0);
-    print_row(std::string("loop ") + l + " periods > 1 ms late (count)", k + ".late_1ms", "", 0);
-    print_row(std::string("loop ") + l + " p99 without those", k + ".p99_without_late_us", "", 1);
-  }
-  print_row("sensor's wrench |period-1ms| p99 where it arrives", "arrival.sensor.p99_us", "arrival.sensor.ratio_p99",
-            1);
-  print_row("load average (1 min) at the window's start", "machine.loadavg_1min_at_start", "", 2);
-  print_row("load average (1 min) at the window's end", "machine.loadavg_1min_at_end", "", 2);
-  print_row("cyclictest under the cell's load p99", "cyclictest_under_load.p99_us", "", 0);
-  print_row("cyclictest under load > 1 ms late (count)", "cyclictest_under_load.late_1ms", "", 0);
-  if (runs.count("bridged")) {
-    print_row("bridge: channels a client subscribed to", "bridge.channels", "", 0);
-    print_row("bridge: messages/s to the client", "bridge.client_messages_per_s", "", 0);
-    print_row("bridge: kB/s to the client", "bridge.client_kbytes_per_s", "", 0);
-    print_row("CPU cellctl bridge [% of one core]", "bridge.cpu_pct", "", 1);
-  }
-  out << std::string(50 + order.size() * 21, '-') << "\n";
-  for (const char* n : {"cell-sim", "cell-sensor", "cell-motion", "cell-force"})
-    print_row(std::string("CPU ") + n + " [% of one core]", std::string("cpu.") + n + "_pct", "", 1);
-  print_row("CPU services other than cell-sim [%]", "cpu.others_total_pct", "", 1);
-  print_row("CPU cell-bench itself [%]", "cpu.cell-bench_pct", "", 1);
-  out << "\ntargets (issue 7):\n";
-  const std::vector<std::pair<std::string, std::string>> targets = {
-      {"end-to-end p50 <= 2.5 x two-hop floor p50", "target.end_to_end_p50_le_2.5x"},
-      {"end-to-end p99 <= 3 x two-hop floor p99", "target.end_to_end_p99_le_3x"},
-      {"sim loop jitter p99 <= 1.5 x cyclictest p99", "target.loop_sim_p99_le_1.5x"},
-      {"motion loop jitter p99 <= 1.5 x cyclictest p99", "target.loop_motion_p99_le_1.5x"},
-      {"sensor loop jitter p99 <= 1.5 x cyclictest p99", "target.loop_sensor_p99_le_1.5x"},
-      {"services other than cell-sim < 30% of one core", "target.others_cpu_lt_30pct"},
-  };
-  for (const auto& [label, key] : targets) {
-    std::snprintf(line, sizeof line, "  %-50s", label.c_str());
-    out << line;
-    for (const auto& t : order) out << " " << t << ": " << (get(runs.at(t), key) == 1 ? "met    " : "NOT met");
-    out << "\n";
-  }
-}
-
-void json_string(std::ostream& out, const std::string& s) {
-  out << '"';
-  for (char c : s) {
-    if (c == '"' || c == '\\')
-      out << '\\' << c;
-    else if (static_cast<unsigned char>(c) < 0x20)
-      out << ' ';
-    else
-      out << c;
-  }
-  out << '"';
-}
-
-void json_number(std::ostream& out, double v) {
-  if (!std::isfinite(v)) {
-    out << "null";
-    return;
-  }
-  char b[64];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  out << b;
-}
-
-/// Nested JSON from dotted keys: "a.b.c_us" -> {"a": {"b": {"c_us": v}}}. A key's last
-/// dotted part holding a dot (p99.9) stays whole: splitting stops at a part that starts
-/// with a digit.
-void json_figures(std::ostream& out, const Figures& f, int indent) {
-  struct Node {
-    std::vector<std::string> order;
-    std::map<std::string, Node> children;
-    double value = NAN;
-    bool leaf = false;
-  };
-  Node root;
-  for (const auto& [key, v] : f) {
-    std::vector<std::string> parts;
-    std::string cur;
-    for (size_t i = 0; i < key.size(); ++i) {
-      if (key[i] == '.' && !(i + 1 < key.size() && std::isdigit(static_cast<unsigned char>(key[i + 1])))) {
-        parts.push_back(cur);
-        cur.clear();
-      } else {
-        cur += key[i];
-      }
-    }
-    parts.push_back(cur);
-    Node* n = &root;
-    for (const auto& p : parts) {
-      if (!n->children.count(p)) n->order.push_back(p);
-      n = &n->children[p];
-    }
-    n->leaf = true;
-    n->value = v;
-  }
-  std::function<void(const Node&, int)> emit = [&](const Node& n, int ind) {
-    if (n.leaf && n.children.empty()) return json_number(out, n.value);
-    out << "{";
-    bool first = true;
-    for (const auto& k : n.order) {
-      out << (first ? "\n" : ",\n") << std::string(size_t(ind + 2), ' ');
-      first = false;
-      json_string(out, k);
-      out << ": ";
-      emit(n.children.at(k), ind + 2);
-    }
-    out << "\n" << std::string(size_t(ind), ' ') << "}";
-  };
-  emit(root, indent);
-}
+// the machine, the command line
 
 std::string machine_description() {
   std::string model;

@@ -33,6 +33,10 @@ cell_unit_test(unit_task_runner     control/test_task_runner.cpp        cell::co
 cell_unit_test(unit_netft          drivers/test_netft.cpp              cell::drivers)
 target_compile_definitions(unit_netft PRIVATE CELL_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../deploy/config")
 cell_unit_test(unit_bcap_codec     drivers/test_bcap_codec.cpp         cell::device_protocols)
+# cell-bench's parts free of DDS (services/cell-bench, library cell_bench_core)
+cell_unit_test(unit_bench_statistics bench/test_bench_statistics.cpp  cell::bench_core)
+cell_unit_test(unit_bench_json      bench/test_bench_json.cpp           cell::bench_core)
+cell_unit_test(unit_bench_table     bench/test_bench_table.cpp          cell::bench_core)
 cell_unit_test(unit_dds_convert     dds/test_convert.cpp                cell::dds_convert cell::dds)
 # the generated DDS profiles (deploy/dds/CMakeLists.txt) against deploy/dds/endpoints.xml
 find_package(tinyxml2 CONFIG REQUIRED)
