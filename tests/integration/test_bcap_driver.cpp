@@ -48,7 +48,9 @@ class FakeController {
     a.sin_family = AF_INET;
     a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     EXPECT_EQ(bind(listen_fd_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-    if (!udp_) EXPECT_EQ(listen(listen_fd_, 1), 0);
+    if (!udp_) {
+      EXPECT_EQ(listen(listen_fd_, 1), 0);
+    }
     socklen_t len = sizeof a;
     getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&a), &len);
     port_ = ntohs(a.sin_port);
@@ -492,7 +494,9 @@ TEST(BcapDriverUdp, SetsUpThroughLostDatagramsIgnoresALateReplyAndGivesTheArmBac
     std::string reason;
     EXPECT_FALSE(arm.failed(reason)) << "a late reply of an earlier serial failed the driver: " << reason;
     for (int i = 0; i < 20; ++i) {
-      if (arm.read_state(s)) EXPECT_GT(s.q(2), 0.05) << "the late reply's zeros were taken as the arm's joints";
+      if (arm.read_state(s)) {
+        EXPECT_GT(s.q(2), 0.05) << "the late reply's zeros were taken as the arm's joints";
+      }
       std::this_thread::sleep_for(2ms);
     }
   }

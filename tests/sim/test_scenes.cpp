@@ -65,11 +65,12 @@ std::vector<std::string> cell_configurations() {
   return names;
 }
 
-INSTANTIATE_TEST_SUITE_P(Configurations, EveryScene, ::testing::ValuesIn(cell_configurations()), [](const auto& info) {
-  std::string n = info.param.substr(0, info.param.size() - 5);
-  for (char& c : n)
-    if (c == '-') c = '_';
-  return n;
-});
+INSTANTIATE_TEST_SUITE_P(Configurations, EveryScene, ::testing::ValuesIn(cell_configurations()),
+                         [](const auto& test_param) {
+                           std::string n = test_param.param.substr(0, test_param.param.size() - 5);
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
 
 }  // namespace

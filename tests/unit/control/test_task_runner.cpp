@@ -182,7 +182,9 @@ TEST_F(TaskRunnerTest, ABadRequestIsRejectedNamingWhatWasWrongAndWhatIsAllowed) 
   request(r);
   EXPECT_CONTAINS(out_.last().reason, "unknown action (allowed: TASK_START, TASK_ABORT, TASK_QUERY)");
   for (const auto& s : out_.statuses)
-    if (s.task_id != 0 || s.state != TaskState::idle) EXPECT_EQ(s.state, TaskState::rejected) << s.reason;
+    if (s.task_id != 0 || s.state != TaskState::idle) {
+      EXPECT_EQ(s.state, TaskState::rejected) << s.reason;
+    }
   EXPECT_TRUE(out_.commands.empty());
   EXPECT_FALSE(runner_.running());
 }
