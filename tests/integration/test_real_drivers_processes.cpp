@@ -153,7 +153,7 @@ TEST_F(RealDrivers, AControllerLostMidTaskStopsTheRobotAndFailsTheTaskSayingWhy)
   start(phase1());
   move_to_start(0.0);
   const uint32_t id = client_->start_task("active-compliance", {{"seat_z", kSeatZ}});
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(client_->wait_running(id, 10s)) << "the task never ran";
   killed_ = "cell-sim";
   procs_->signal_and_wait("cell-sim", SIGKILL);  // the controller's connection drops
   const msg::TaskStatus st = client_->wait_task(id, 30s);

@@ -68,7 +68,9 @@ struct TempDeploy {
   }
   /// The key at `path` renamed (a misspelt key).
   void rename(const std::string& path, const std::string& name) const {
-    std::ofstream(config, std::ios::binary) << cell::rename_config_key(read(config), path, name, config);
+    const std::string renamed =
+        cell::rename_config_key(read(config), path, name, config);  // before the file is truncated
+    std::ofstream(config, std::ios::binary) << renamed;
   }
 };
 

@@ -267,6 +267,18 @@ class CellClient {
     return wait_task(id, timeout, [](const msg::RobotState&) {});
   }
 
+  /// Waits until task `id` is reported running: mid-task from then on.
+  bool wait_running(uint32_t id, std::chrono::seconds timeout) {
+    msg::TaskStatus st;
+    return wait_until(
+        [&] {
+          while (tasks_.statuses().take(st))
+            if (st.task_id() == id && st.state() == msg::TASK_RUNNING) return true;
+          return false;
+        },
+        timeout);
+  }
+
   /// Collects robot states for `duration`.
   std::vector<msg::RobotState> collect_states(std::chrono::milliseconds duration) {
     std::vector<msg::RobotState> out;
