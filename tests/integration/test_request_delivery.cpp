@@ -21,6 +21,23 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// The next status of task `id` on `statuses` whose state satisfies `wanted`, within 10 s
+/// (a status with state TASK_IDLE if none came).
+template <class Wanted>
+msg::TaskStatus next_status(cell::dds::Reader<msg::TaskStatusPubSubType>& statuses, uint32_t id, Wanted wanted) {
+  msg::TaskStatus s;
+  const bool got = test::wait_until(
+      [&] {
+        statuses.wait(std::chrono::milliseconds(5));
+        while (statuses.take(s))
+          if (s.task_id() == id && wanted(s.state())) return true;
+        return false;
+      },
+      10s);
+  if (!got) s.state(msg::TASK_IDLE);
+  return s;
+}
+
 template <class W>
 bool wait_matched(W& endpoint, std::chrono::seconds timeout) {
   const auto until = std::chrono::steady_clock::now() + timeout;
@@ -194,17 +211,8 @@ TEST_F(RealCellForce, AnswersARepeatedStartWithoutRunningTheTaskTwice) {
   cell::dds::Writer<msg::TaskRequestPubSubType>& raw = *raw_;
   cell::dds::Reader<msg::TaskStatusPubSubType> statuses(client.participant(), topics::kTaskStatus, qos::kStatusReader);
   ASSERT_TRUE(wait_matched(raw, 10s));
-  // the next status of task 4242 in `wanted` states, within 10 s
   const auto status_of_4242 = [&](auto wanted) {
-    msg::TaskStatus s;
-    return test::wait_until(
-        [&] {
-          statuses.wait(std::chrono::milliseconds(5));
-          while (statuses.take(s))
-            if (s.task_id() == 4242 && wanted(s.state())) return true;
-          return false;
-        },
-        10s);
+    return next_status(statuses, 4242, wanted).state() != msg::TASK_IDLE;
   };
 
   msg::TaskRequest r =
@@ -236,15 +244,7 @@ TEST_F(RealCellForce, AnswersAQueryForAnEndedOrUnknownTaskAndNeverRunsAnOldStart
   cell::dds::Reader<msg::TaskStatusPubSubType> statuses(client.participant(), topics::kTaskStatus, qos::kStatusReader);
   ASSERT_TRUE(wait_matched(raw, 10s));
   const auto answer_for = [&](uint32_t id) {
-    msg::TaskStatus s;
-    const auto until = std::chrono::steady_clock::now() + 10s;
-    while (std::chrono::steady_clock::now() < until) {
-      statuses.wait(std::chrono::milliseconds(5));
-      while (statuses.take(s))
-        if (s.task_id() == id && cell::dds::is_final(s.state())) return s;
-    }
-    s.state(msg::TASK_IDLE);
-    return s;
+    return next_status(statuses, id, [](msg::TaskState st) { return cell::dds::is_final(st); });
   };
   msg::TaskRequest first =
       cell::dds::task_request(5001, "move", {{"x", 0.55}, {"y", 0.0}, {"z", 0.068}, {"theta", 0.0}, {"speed", 0.05}});
