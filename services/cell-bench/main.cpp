@@ -101,6 +101,7 @@ const char* kUsage =
     "                        NAME=FILE the profiles in FILE as they\n"
     "                        are, reported as NAME (e.g. the profiles before a change)\n"
     "  --secure-profiles FILE  the secure runs' profiles (default BUILD/deploy/dds/profiles-secure.xml)\n"
+    "  --rtps-protection K   the secure runs' governance: NONE (default, as cell-pki), SIGN or ENCRYPT\n"
     "  --samples N           answered wrench samples to collect per transport (default 10000)\n"
     "  --pingpong N          ping-pong round trips per transport (default 10000)\n"
     "  --cyclictest-loops N  1 kHz wake-ups measured by cyclictest (default 10000)\n"
@@ -636,6 +637,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> transports = {"default", "shm", "real"};
   std::map<std::string, std::string> named_profiles;  // NAME=FILE transports
   std::string secure_profiles = (build_profiles / "profiles-secure.xml").string();
+  std::string rtps_protection = "NONE";
   long cyclictest_loops = 10000;
   bool json = false;
   int rounds = 1;
@@ -677,6 +679,10 @@ int main(int argc, char** argv) {
         cyclictest_loops = parse_count(a, value(), 100, 100000000);
       } else if (a == "--settle-time") {
         base.settle_time = double(parse_count(a, value(), 1, 10));
+      } else if (a == "--rtps-protection") {
+        rtps_protection = value();
+        if (rtps_protection != "NONE" && rtps_protection != "SIGN" && rtps_protection != "ENCRYPT")
+          throw UsageError("--rtps-protection: '" + rtps_protection + "' (allowed: NONE, SIGN, ENCRYPT)");
       } else if (a == "--secure-profiles") {
         secure_profiles = fs::absolute(value()).string();
       } else if (a == "--services") {
@@ -750,7 +756,8 @@ int main(int argc, char** argv) {
     }
     fs::remove_all(security_dir, ec);
     const std::string to_log = " >'" + log + "' 2>&1";
-    if (std::system((pki + " init '" + security_dir + "' --cell bench" + to_log).c_str()) != 0 ||
+    if (std::system((pki + " init '" + security_dir + "' --cell bench --rtps-protection " + rtps_protection + to_log)
+                        .c_str()) != 0 ||
         std::system((pki + " issue '" + security_dir + "' cell-bench --role bench >>'" + log + "' 2>&1").c_str()) !=
             0 ||
         std::system(
