@@ -4,7 +4,9 @@
   vertically into the manifold: first its key (tab) into a prismatic slide, then, 12 mm
   later, its cylinder (spigot) into a cylindrical seat with an O-ring; two insertions, not
   synchronous. The controller is Phase 1's active compliance (all three axes force
-  controlled). phase3_dust/scene.xml is the same scene with plastic dust in the slide (the paper's one failure).
+  controlled). phase3_dust/scene.xml is this scene with plastic dust in the slide (the paper's one failure):
+  it includes this file and lines the slot's two faces (slot_inner_lining.xml,
+  slot_outer_lining.xml, empty here).
 
   Frames and units: SI. World = robot base frame, as phase1/scene.xml. The arm, wrist and servos
   are ../scara_arm.xml and ../scara_actuators.xml, as in every scene (tool_length = 0.12);
@@ -161,6 +163,9 @@
         <geom name="slot_inner" class="part" type="box" size="0.0025 0.012 0.019" pos="-0.015 0 0.019"/>
         <geom name="slot_inner_chamfer" class="part" type="box" size="0.001 0.012 0.001414"
               pos="-0.014207 0 0.038293" xyaxes="-0.7071 0 -0.7071 0 1 0"/>
+        <!-- what lines the slot's inner face: nothing here, dust in phase3_dust/ (MuJoCo reads
+             an include against the directory of the model loaded, so each scene brings its own) -->
+        <include file="slot_inner_lining.xml"/>
         <!-- outer wall, face at x = 0.5875: a cantilever flexing along x (40000 N/m) -->
         <body name="slot_outer" pos="-0.005 0 0.019">
           <inertial pos="0 0 0" mass="0.01" diaginertia="2e-6 2e-6 2e-6"/>
@@ -169,6 +174,7 @@
           <geom name="slot_outer" class="part" type="box" size="0.0025 0.012 0.019" pos="0 0 0"/>
           <geom name="slot_outer_chamfer" class="part" type="box" size="0.001 0.012 0.001414"
                 pos="-0.000793 0 0.019293" xyaxes="0.7071 0 -0.7071 0 1 0"/>
+          <include file="slot_outer_lining.xml"/>
         </body>
       </body>
     </body>

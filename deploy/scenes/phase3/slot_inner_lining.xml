@@ -1,0 +1,6 @@
+<!-- The inner face's lining of phase3/scene.xml's slot: none in the clean scene, only a site
+     marking the face (no mass, no contact; MuJoCo refuses an empty include). phase3_dust/
+     lines it with dust. -->
+<mujoco>
+  <site name="slot_inner_face" pos="-0.0125 0 0.019" size="0.0005" group="4"/>
+</mujoco>
