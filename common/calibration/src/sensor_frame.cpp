@@ -12,6 +12,7 @@
 
 #include "cell/core/config.hpp"
 #include "cell/core/config_edit.hpp"
+#include "cell/core/text.hpp"
 
 namespace cell::calibration {
 namespace {
@@ -26,25 +27,6 @@ Eigen::Vector2d rotate(double alpha, const Eigen::Vector2d& v) {
 }
 
 std::string contact_name(std::size_t i) { return "contact " + std::to_string(i + 1); }
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split(const std::string& line, char sep) {
-  std::vector<std::string> out;
-  std::string::size_type start = 0;
-  while (true) {
-    const auto pos = line.find(sep, start);
-    out.push_back(line.substr(start, pos == std::string::npos ? std::string::npos : pos - start));
-    if (pos == std::string::npos) break;
-    start = pos + 1;
-  }
-  return out;
-}
 
 std::string number_text(double v, int digits = 12) {
   std::ostringstream s;

@@ -16,6 +16,7 @@
 
 #include "cell/core/atomic_file.hpp"
 #include "cell/core/number_text.hpp"
+#include "cell/core/text.hpp"
 
 namespace cell::learning {
 
@@ -28,25 +29,6 @@ struct ReferenceTrajectory::Splines {
 namespace {
 
 const char* kVariables[] = {"x", "y", "z", "theta"};
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string::size_type start = 0;
-  while (true) {
-    const auto pos = line.find(',', start);
-    out.push_back(trim(line.substr(start, pos == std::string::npos ? std::string::npos : pos - start)));
-    if (pos == std::string::npos) break;
-    start = pos + 1;
-  }
-  return out;
-}
 
 std::string sample_name(std::size_t i) { return "sample " + std::to_string(i); }
 
@@ -194,7 +176,7 @@ ReferenceTrajectory ReferenceTrajectory::load(std::istream& in, const std::strin
     const std::string where = origin + ":" + std::to_string(number) + ": ";
     const std::string l = trim(line);
     if (l.empty() || l[0] == '#') continue;
-    const std::vector<std::string> f = split(l);
+    const std::vector<std::string> f = split(l, ',', true);
     switch (expect) {
       case Expect::degree: {
         double d = 0.0;
