@@ -42,13 +42,15 @@ cell_integration_test(integration_phase2 SOURCES test_phase2_processes.cpp
 # cellctl: topics, echo, rate, record/play on a private domain. The probe type is defined
 # only here (test-only IDL), so cellctl can decode it only from the wire.
 set(cellctl_probe_dir ${CMAKE_CURRENT_BINARY_DIR}/cellctl_probe)
-file(WRITE ${cellctl_probe_dir}/cellctl_probe.idl [=[
+file(WRITE ${cellctl_probe_dir}/cellctl_probe.idl.tmp [=[
 module probe {
 enum Color { RED, GREEN, BLUE };
 struct Stamp { unsigned long long seq; long long stamp_ns; };
 struct Probe { Stamp header; Color color; double gains[3]; string<32> name; sequence<long> counts; boolean ok; };
 };
 ]=])
+# touched only when it changed, so that a re-run of CMake does not regenerate and rebuild the probe
+configure_file(${cellctl_probe_dir}/cellctl_probe.idl.tmp ${cellctl_probe_dir}/cellctl_probe.idl COPYONLY)
 add_custom_command(
   OUTPUT ${cellctl_probe_dir}/cellctl_probe.cxx ${cellctl_probe_dir}/cellctl_probePubSubTypes.cxx ${cellctl_probe_dir}/cellctl_probeTypeObject.cxx
   COMMAND ${FASTDDSGEN} -cs -typeobject -replace -d ${cellctl_probe_dir} ${cellctl_probe_dir}/cellctl_probe.idl
