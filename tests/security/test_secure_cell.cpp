@@ -263,6 +263,7 @@ TEST_F(SecureCell, TheMonitorReadsTheRobotStateButCannotRequestATask) {
   EXPECT_EQ(cellctl({"bridge", "--port", "0", "--allow-publish"}, out), 2) << out;
   EXPECT_NE(out.find("identity 'monitor' may not be permitted to publish cell/task/request"), std::string::npos) << out;
   const std::string log = test::test_log_dir() + "/bridge.log";
+  fs::remove(log);  // the readiness below is read from it
   ChildProcess bridge("cellctl",
                       {std::string(CELL_SERVICES_DIR) + "/cellctl", "--domain", std::to_string(procs_->domain()),
                        "--identity", "monitor", "bridge", "--port", "0"},
@@ -272,7 +273,8 @@ TEST_F(SecureCell, TheMonitorReadsTheRobotStateButCannotRequestATask) {
       << read_file(log);
   EXPECT_TRUE(bridge.running()) << read_file(log);
   const int st = bridge.stop(SIGTERM);
-  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << "the monitor's bridge did not stop cleanly: " << read_file(log);
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0)
+      << "the monitor's bridge did not stop cleanly (wait status " << st << "): " << read_file(log);
 }
 
 // ---- a service refuses to start on bad security files: exit 2, the file and reason named
