@@ -5,8 +5,6 @@
 // only with
 // --allow-publish, and only what decodes as a TaskRequest is written.
 
-#include <arpa/inet.h>
-
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -142,11 +140,7 @@ int cmd_bridge(const IntrospectionArgs& a) {
   fox::ServerOptions opt;
   opt.port = static_cast<uint16_t>(f.number("--port", 8765, 0, 65535));
   if (f.has("--address")) opt.address = f.values.at("--address");
-  {  // refused before joining DDS
-    in6_addr any;
-    if (inet_pton(AF_INET, opt.address.c_str(), &any) != 1 && inet_pton(AF_INET6, opt.address.c_str(), &any) != 1)
-      throw UsageError("--address: '" + opt.address + "' is not an IPv4 or IPv6 address (127.0.0.1, 0.0.0.0, ::1 ...)");
-  }
+  fox::check_address(opt.address);  // refused before joining DDS
   opt.max_client_backlog_bytes = static_cast<size_t>(f.number("--max-backlog-mb", 4, 0.01, 1024) * 1024 * 1024);
   const double wait_s = f.number("--wait", 0.5, 0, 3600);
   const auto wanted_list = f.list("--topics");

@@ -122,13 +122,8 @@ class KernelReceiveStamps {
     msg.msg_control = control;
     msg.msg_controllen = sizeof control;
     if (recvmsg(fd_, &msg, MSG_DONTWAIT) < 0) return false;
-    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c))
-      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
-        timespec ts;
-        std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-        return realtime_ns() - (int64_t(ts.tv_sec) * 1000000000LL + ts.tv_nsec) >= age_ns;
-      }
-    return false;
+    const int64_t stamp = netft::kernel_receive_stamp_ns(msg);
+    return stamp != 0 && realtime_ns() - stamp >= age_ns;
   }
   int fd_ = -1;
 };

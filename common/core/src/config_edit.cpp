@@ -177,7 +177,7 @@ std::string checked(const std::string& edited, const std::vector<std::string>& k
 
 std::string set_config_value(const std::string& text, const std::string& path, const std::string& value,
                              const std::string& origin, const ConfigEdit& edit) {
-  parse(text, origin);
+  const YAML::Node root = parse(text, origin);
   const std::vector<std::string> keys = split_path(path, origin);
   if (value.find('\n') != kNone || value.find_first_not_of(" \t") == kNone)
     throw ConfigError(origin + ": " + path + ": the value must be one line of YAML, got '" + value + "'");
@@ -186,7 +186,7 @@ std::string set_config_value(const std::string& text, const std::string& path, c
 
   if (at.depth < keys.size()) {
     const bool add = edit.if_missing == ConfigEdit::IfMissing::add ||
-                     (edit.if_missing == ConfigEdit::IfMissing::add_in_variant && config_has_base(text, origin));
+                     (edit.if_missing == ConfigEdit::IfMissing::add_in_variant && root.IsMap() && root["base"]);
     if (!add)
       throw ConfigError(origin + ": " + path + ": expected the key '" + keys[at.depth] + "' once " +
                         (at.depth ? "under '" + keys[at.depth - 1] + "'" : std::string("at the top level")) +
@@ -255,8 +255,9 @@ std::string rename_config_key(const std::string& text, const std::string& path, 
   const std::size_t indent = indent_of(l);
   l.replace(indent, keys.back().size(), new_name);
   const std::string edited = t.joined();
-  const YAML::Node back = node_at(parse(edited, origin + " (as edited)"), sibling);
-  if (!back.IsDefined() || dumped(back) != dumped(value) || node_at(parse(edited, origin), keys).IsDefined())
+  const YAML::Node edited_root = parse(edited, origin + " (as edited)");
+  const YAML::Node back = node_at(edited_root, sibling);
+  if (!back.IsDefined() || dumped(back) != dumped(value) || node_at(edited_root, keys).IsDefined())
     throw ConfigError(origin + ": " + path + ": the renamed key does not read back with its value; not renamed");
   return edited;
 }

@@ -322,6 +322,18 @@ void Sensor::restart_if_silent(int64_t now_ns) {
   last_start_ns_ = now_ns;
 }
 
+int64_t kernel_receive_stamp_ns(const ::msghdr& msg) {
+  auto& m = const_cast<::msghdr&>(msg);  // the CMSG macros take a mutable header, and only read it
+  int64_t stamp = 0;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&m); c; c = CMSG_NXTHDR(&m, c))
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+      timespec ts;
+      std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+      stamp = to_ns(ts);
+    }
+  return stamp;
+}
+
 bool Sensor::receive(RawSample& out, int64_t timeout_ns) {
   // at the sensor's rate a record is usually waiting: then one system call, no poll
   const Datagram first = take_datagram(out);
@@ -352,13 +364,7 @@ Sensor::Datagram Sensor::take_datagram(RawSample& out) {
       log_error("netft: receiving from " + endpoint_ + " failed: " + std::strerror(errno) + error_log_.note());
     return Datagram::dropped;
   }
-  int64_t stamp = 0;
-  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c))
-    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
-      timespec ts;
-      std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-      stamp = to_ns(ts);
-    }
+  const int64_t stamp = kernel_receive_stamp_ns(msg);
   Record record;
   if (!decode_record(buffer, static_cast<std::size_t>(n), record)) {
     ++rejected_;

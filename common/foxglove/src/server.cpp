@@ -10,6 +10,14 @@
 
 namespace cell::foxglove {
 
+void check_address(const std::string& address) {
+  boost::system::error_code ec;
+  boost::asio::ip::make_address(address, ec);
+  if (ec)
+    throw ServerError("bridge: '" + address +
+                      "' is not an IPv4 or IPv6 address (127.0.0.1, 0.0.0.0, ::1 ...): " + ec.message());
+}
+
 namespace {
 
 using WsServer = websocketpp::server<websocketpp::config::asio>;
@@ -311,10 +319,8 @@ void Server::start() {
   d.ws.set_message_handler([&d](Hdl h, WsServer::message_ptr m) { d.on_message(h, m); });
 
   websocketpp::lib::error_code ec;
-  boost::system::error_code bec;
-  const auto address = boost::asio::ip::make_address(d.options.address, bec);
-  if (bec) throw ServerError("bridge: '" + d.options.address + "' is not an IP address (" + bec.message() + ")");
-  d.ws.listen(boost::asio::ip::tcp::endpoint(address, d.options.port), ec);
+  check_address(d.options.address);
+  d.ws.listen(boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address(d.options.address), d.options.port), ec);
   if (ec)
     throw ServerError("bridge: cannot listen on " + d.options.address + ":" + std::to_string(d.options.port) + " (" +
                       ec.message() + ")");

@@ -31,6 +31,8 @@
 #include <string>
 #include <thread>
 
+struct msghdr;
+
 #include "cell/core/config.hpp"
 #include "cell/core/log.hpp"
 #include "cell/drivers/drivers.hpp"
@@ -99,6 +101,10 @@ struct Config {
 
 /// The `netft:` subsection of the sensor section (and its rate_hz). @throw ConfigError
 Config config_from_config(const ConfigNode& sensor_section);
+
+/// When the kernel received a datagram (SO_TIMESTAMPNS: CLOCK_REALTIME, ns), from the
+/// control messages recvmsg filled in `msg`; 0 if there is none.
+int64_t kernel_receive_stamp_ns(const ::msghdr& msg);
 
 /// 64-bit record counter from the 32-bit RDT sequence; tells lost and stale records and a
 /// new stream (its sequence starts again).

@@ -41,6 +41,10 @@ struct Channel {
   bool keep_last = false;
 };
 
+/// @throw ServerError if `address` is not a numeric IPv4 or IPv6 address (what
+/// ServerOptions::address takes); callers check it before anything costly, start() again.
+void check_address(const std::string& address);
+
 struct ServerOptions {
   std::string address = "127.0.0.1";  // loopback unless the operator opens it
   uint16_t port = 8765;               // 0: a free port (see Server::port())
