@@ -2,44 +2,13 @@
 
 #include <cctype>
 #include <cmath>
-#include <cstdio>
-#include <functional>
-#include <map>
+#include <string>
 #include <vector>
 
 namespace cell::bench {
 
-void json_string(std::ostream& out, const std::string& s) {
-  out << '"';
-  for (char c : s) {
-    if (c == '"' || c == '\\')
-      out << '\\' << c;
-    else if (static_cast<unsigned char>(c) < 0x20)
-      out << ' ';
-    else
-      out << c;
-  }
-  out << '"';
-}
-
-void json_number(std::ostream& out, double v) {
-  if (!std::isfinite(v)) {
-    out << "null";
-    return;
-  }
-  char b[64];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  out << b;
-}
-
-void json_figures(std::ostream& out, const Figures& f, int indent) {
-  struct Node {
-    std::vector<std::string> order;
-    std::map<std::string, Node> children;
-    double value = NAN;
-    bool leaf = false;
-  };
-  Node root;
+nlohmann::ordered_json figures_json(const Figures& f) {
+  nlohmann::ordered_json root = nlohmann::ordered_json::object();
   for (const auto& [key, v] : f) {
     std::vector<std::string> parts;
     std::string cur;
@@ -52,28 +21,17 @@ void json_figures(std::ostream& out, const Figures& f, int indent) {
       }
     }
     parts.push_back(cur);
-    Node* n = &root;
-    for (const auto& p : parts) {
-      if (!n->children.count(p)) n->order.push_back(p);
-      n = &n->children[p];
+    nlohmann::ordered_json* node = &root;
+    for (size_t i = 0; i + 1 < parts.size(); ++i) {
+      nlohmann::ordered_json& child = (*node)[parts[i]];
+      if (!child.is_object()) child = nlohmann::ordered_json::object();
+      node = &child;
     }
-    n->leaf = true;
-    n->value = v;
+    nlohmann::ordered_json& leaf = (*node)[parts.back()];
+    if (leaf.is_object() && !leaf.empty()) continue;  // the longer keys' object wins
+    leaf = std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
   }
-  std::function<void(const Node&, int)> emit = [&](const Node& n, int ind) {
-    if (n.leaf && n.children.empty()) return json_number(out, n.value);
-    out << "{";
-    bool first = true;
-    for (const auto& k : n.order) {
-      out << (first ? "\n" : ",\n") << std::string(size_t(ind + 2), ' ');
-      first = false;
-      json_string(out, k);
-      out << ": ";
-      emit(n.children.at(k), ind + 2);
-    }
-    out << "\n" << std::string(size_t(ind), ' ') << "}";
-  };
-  emit(root, indent);
+  return root;
 }
 
 }  // namespace cell::bench

@@ -1,22 +1,16 @@
 #pragma once
-// cell-bench's JSON output (--json). No DDS here.
+// cell-bench's JSON output (--json), through nlohmann's JSON. No DDS here.
 
-#include <ostream>
-#include <string>
+#include <nlohmann/json.hpp>
 
 #include "statistics.hpp"
 
 namespace cell::bench {
 
-/// `s` as a JSON string: '"' and '\' escaped, control characters written as spaces.
-void json_string(std::ostream& out, const std::string& s);
-
-/// `v` as a JSON number (6 significant digits), null if not finite.
-void json_number(std::ostream& out, double v);
-
-/// Nested JSON from dotted keys: "a.b.c_us" -> {"a": {"b": {"c_us": v}}}. A key's last
-/// dotted part holding a dot (p99.9) stays whole: splitting stops at a part that starts
-/// with a digit.
-void json_figures(std::ostream& out, const Figures& f, int indent);
+/// Nested JSON from dotted keys: "a.b.c_us" -> {"a": {"b": {"c_us": v}}}, in the order the keys
+/// first appear. A key's last dotted part holding a dot (p99.9) stays whole: splitting stops at
+/// a part that starts with a digit. A figure that is not finite is null. A repeated key keeps
+/// its place and its last value; a key that is also another's prefix becomes that one's object.
+nlohmann::ordered_json figures_json(const Figures& f);
 
 }  // namespace cell::bench

@@ -89,19 +89,25 @@ namespace {
 
 const char* kUsage =
     "usage: cell-bench [options]\n"
-    "  --transports LIST     comma-separated, of default, shm, real, secure, bridged and NAME=FILE\n"
+    "  --transports LIST     comma-separated, of default, shm, real, secure, shm-secure, bridged and\n"
+    "                        NAME=FILE\n"
     "                        (default: default,shm,real): default runs --profiles as they are; shm\n"
     "                        the same profiles over Fast DDS's shared-memory transport instead of\n"
     "                        theirs; real the default through the bcap and netft drivers against\n"
     "                        cell-sim's emulators (cell-sim-real-drivers.yaml beside --config; the\n"
     "                        arm's 8 ms cycle comes on top of the end to end, which ends at\n"
     "                        cell-motion); secure the secure profiles (DDS-Security, a PKI made by\n"
-    "                        scripts/cell-pki in OUT/pki); bridged the default with cellctl bridge\n"
+    "                        scripts/cell-pki in OUT/pki); shm-secure the secure profiles over shared\n"
+    "                        memory; bridged the default with cellctl bridge\n"
     "                        running and a Foxglove client subscribed to every channel;\n"
     "                        NAME=FILE the profiles in FILE as they\n"
     "                        are, reported as NAME (e.g. the profiles before a change)\n"
     "  --secure-profiles FILE  the secure runs' profiles (default BUILD/deploy/dds/profiles-secure.xml)\n"
-    "  --rtps-protection K   the secure runs' governance: NONE (default, as cell-pki), SIGN or ENCRYPT\n"
+    "  --rtps-protection K   the secure runs' governance, whole messages: NONE, SIGN, ENCRYPT,\n"
+    "                        SIGN_WITH_ORIGIN_AUTHENTICATION or ENCRYPT_WITH_ORIGIN_AUTHENTICATION\n"
+    "                        (default: cell-pki's)\n"
+    "  --data-protection K   the secure runs' governance, samples: NONE, SIGN or ENCRYPT\n"
+    "                        (default: cell-pki's)\n"
     "  --samples N           answered wrench samples to collect per transport (default 10000)\n"
     "  --pingpong N          ping-pong round trips per transport (default 10000)\n"
     "  --cyclictest-loops N  1 kHz wake-ups measured by cyclictest (default 10000)\n"
@@ -637,7 +643,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> transports = {"default", "shm", "real"};
   std::map<std::string, std::string> named_profiles;  // NAME=FILE transports
   std::string secure_profiles = (build_profiles / "profiles-secure.xml").string();
-  std::string rtps_protection = "NONE";
+  std::string governance_options;  // cell-pki init's --rtps-protection and --data-protection, when given
   long cyclictest_loops = 10000;
   bool json = false;
   int rounds = 1;
@@ -657,9 +663,11 @@ int main(int argc, char** argv) {
           const std::string name = t.substr(0, eq);
           const bool named = eq != std::string::npos && eq > 0 && eq + 1 < t.size() &&
                              name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-_") == std::string::npos;
-          if (!named && t != "default" && t != "shm" && t != "real" && t != "secure" && t != "bridged")
+          if (!named && t != "default" && t != "shm" && t != "real" && t != "secure" && t != "shm-secure" &&
+              t != "bridged")
             throw UsageError("--transports: unknown transport '" + t +
-                             "' (allowed: default, shm, real, secure, bridged, NAME=FILE with NAME of a-z, "
+                             "' (allowed: default, shm, real, secure, shm-secure, bridged, NAME=FILE with NAME of "
+                             "a-z, "
                              "0-9, '-', '_')");
           if (std::find(transports.begin(), transports.end(), name) != transports.end())
             throw UsageError("--transports: '" + name + "' given twice");
@@ -679,10 +687,15 @@ int main(int argc, char** argv) {
         cyclictest_loops = parse_count(a, value(), 100, 100000000);
       } else if (a == "--settle-time") {
         base.settle_time = double(parse_count(a, value(), 1, 10));
-      } else if (a == "--rtps-protection") {
-        rtps_protection = value();
-        if (rtps_protection != "NONE" && rtps_protection != "SIGN" && rtps_protection != "ENCRYPT")
-          throw UsageError("--rtps-protection: '" + rtps_protection + "' (allowed: NONE, SIGN, ENCRYPT)");
+      } else if (a == "--rtps-protection" || a == "--data-protection") {
+        const std::string kind = value();
+        const bool origin = a == "--rtps-protection" &&
+                            (kind == "SIGN_WITH_ORIGIN_AUTHENTICATION" || kind == "ENCRYPT_WITH_ORIGIN_AUTHENTICATION");
+        if (kind != "NONE" && kind != "SIGN" && kind != "ENCRYPT" && !origin)
+          throw UsageError(a + ": '" + kind + "' (allowed: NONE, SIGN, ENCRYPT" +
+                           (a == "--rtps-protection" ? ", SIGN_WITH_ORIGIN_AUTHENTICATION, ENCRYPT_WITH_ORIGIN_AUTHENTICATION" : "") +
+                           ")");
+        governance_options += " " + a + " " + kind;
       } else if (a == "--secure-profiles") {
         secure_profiles = fs::absolute(value()).string();
       } else if (a == "--services") {
@@ -735,18 +748,23 @@ int main(int argc, char** argv) {
       "cyclictest not installed (Debian package rt-tests): jitter floor and its ratios skipped";
   if (base.cyclictest.empty()) std::cerr << "cell-bench: " << no_cyclictest << std::endl;
   // the shared-memory run's profiles, derived once (a bad profiles file fails here, before any round)
-  std::string shm_profiles_xml;
-  if (std::find(transports.begin(), transports.end(), "shm") != transports.end()) {
+  std::string shm_profiles_xml, shm_secure_profiles_xml;
+  const auto derive_shm = [&](const char* transport, const char* flag, const std::string& from, std::string& xml) {
+    if (std::find(transports.begin(), transports.end(), transport) == transports.end()) return true;
     try {
-      shm_profiles_xml = shm_profiles(read_text(base.profiles));
+      xml = shm_profiles(read_text(from));
+      return true;
     } catch (const std::exception& e) {
-      std::cerr << "cell-bench: --profiles " << base.profiles << ": " << e.what() << std::endl;
-      return 2;
+      std::cerr << "cell-bench: " << flag << " " << from << ": " << e.what() << std::endl;
+      return false;
     }
-  }
+  };
+  if (!derive_shm("shm", "--profiles", base.profiles, shm_profiles_xml) ||
+      !derive_shm("shm-secure", "--secure-profiles", secure_profiles, shm_secure_profiles_xml))
+    return 2;
   // DDS-Security: one PKI for the run, with the bench's own two identities (role bench)
   std::string security_dir;
-  const auto is_secure = [](const std::string& t) { return t == "secure"; };
+  const auto is_secure = [](const std::string& t) { return t == "secure" || t == "shm-secure"; };
   if (std::any_of(transports.begin(), transports.end(), is_secure)) {
     security_dir = base.out_dir + "/pki";
     const std::string pki = root + "/scripts/cell-pki", log = base.out_dir + "/pki.log";
@@ -756,7 +774,7 @@ int main(int argc, char** argv) {
     }
     fs::remove_all(security_dir, ec);
     const std::string to_log = " >'" + log + "' 2>&1";
-    if (std::system((pki + " init '" + security_dir + "' --cell bench --rtps-protection " + rtps_protection + to_log)
+    if (std::system((pki + " init '" + security_dir + "' --cell bench" + governance_options + to_log)
                         .c_str()) != 0 ||
         std::system((pki + " issue '" + security_dir + "' cell-bench --role bench >>'" + log + "' 2>&1").c_str()) !=
             0 ||
@@ -805,6 +823,9 @@ int main(int argc, char** argv) {
         std::ofstream(o.profiles) << shm_profiles_xml;
       } else if (t == "secure") {
         o.profiles = secure_profiles;
+      } else if (t == "shm-secure") {
+        o.profiles = round_base.out_dir + "/profiles-shm-secure.xml";
+        std::ofstream(o.profiles) << shm_secure_profiles_xml;
       } else if (auto named = named_profiles.find(t); named != named_profiles.end()) {
         o.profiles = named->second;
       }
@@ -875,25 +896,17 @@ int main(int argc, char** argv) {
   }
   print_table(table_out, runs, done, idle, machine);
   if (json) {
-    std::cout << "{\n  \"machine\": ";
-    json_string(std::cout, machine);
-    std::cout << ",\n  \"rounds\": " << rounds;
-    std::cout << ",\n  \"jitter_floor_cyclictest\": ";
+    nlohmann::ordered_json report;
+    report["machine"] = machine;
+    report["rounds"] = rounds;
     Figures c;
     if (idle.ok) add_cyclictest(c, "x", idle);
     Figures cc;
     for (auto& [k, v] : c) cc.emplace_back(k.substr(2), v);
-    if (idle.ok)
-      json_figures(std::cout, cc, 2);
-    else
-      json_string(std::cout, idle.error);
-    for (const auto& t : done) {
-      std::cout << ",\n  ";
-      json_string(std::cout, t);
-      std::cout << ": ";
-      json_figures(std::cout, runs[t], 2);
-    }
-    std::cout << "\n}" << std::endl;
+    report["jitter_floor_cyclictest"] = idle.ok ? figures_json(cc) : nlohmann::ordered_json(idle.error);
+    for (const auto& t : done) report[t] = figures_json(runs[t]);
+    // a description read from the machine may hold bytes that are not UTF-8: replaced, not thrown
+    std::cout << report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << std::endl;
   }
   if (!png.empty()) {
     std::vector<std::string> args = {"/usr/bin/python3", plotter, png};

@@ -34,6 +34,33 @@ done
 pass "every identity issued by the identity CA, its permissions signed by the permissions CA"
 "$pki" check "$d" >/dev/null 2>&1 && pass "check accepts a fresh cell" || fail "check refuses a fresh cell"
 
+# the governance: signed by the permissions CA; nobody unauthenticated; discovery, liveliness,
+# whole messages and every topic's samples encrypted (the samples' protection is the one a
+# Fast DDS 2.9.1 reader enforces: docs/security.md)
+g="$d/governance.xml"
+openssl smime -verify -in "$d/governance.p7s" -CAfile "$d/permissions_ca.pem" -out /dev/null 2>/dev/null ||
+  fail "the governance is not signed by the permissions CA"
+kind() { sed -n "s|.*<$1>\(.*\)</$1>.*|\1|p" "$g" | sort -u | tr '\n' ' '; }
+[[ "$(kind allow_unauthenticated_participants)" == "false " ]] || fail "unauthenticated participants: $(kind allow_unauthenticated_participants)"
+[[ "$(kind enable_join_access_control)" == "true " ]] || fail "join access control: $(kind enable_join_access_control)"
+for k in discovery_protection_kind liveliness_protection_kind rtps_protection_kind data_protection_kind; do
+  [[ "$(kind $k)" == "ENCRYPT " ]] || fail "$k is '$(kind $k)', expected ENCRYPT"
+done
+for k in enable_discovery_protection enable_liveliness_protection enable_read_access_control enable_write_access_control; do
+  [[ "$(kind $k)" == "true " ]] || fail "$k is '$(kind $k)', expected true"
+done
+[[ "$(grep -c '<topic_rule>' "$g")" == 1 && "$(kind topic_expression)" == "* " ]] ||
+  fail "expected one topic rule for every topic (*), found: $(kind topic_expression)"
+"$pki" init "$work/sign" --cell t2 --rtps-protection SIGN_WITH_ORIGIN_AUTHENTICATION >/dev/null 2>&1 &&
+  grep -q "<rtps_protection_kind>SIGN_WITH_ORIGIN_AUTHENTICATION</rtps_protection_kind>" "$work/sign/governance.xml" &&
+  "$pki" governance "$work/sign" >/dev/null 2>&1 &&
+  grep -q "<rtps_protection_kind>SIGN_WITH_ORIGIN_AUTHENTICATION</rtps_protection_kind>" "$work/sign/governance.xml" ||
+  fail "--rtps-protection SIGN_WITH_ORIGIN_AUTHENTICATION not written, or not kept when the governance is re-signed"
+out=$("$pki" init "$work/bad" --data-protection ENCRYPT_WITH_ORIGIN_AUTHENTICATION 2>&1); rc=$?
+[[ $rc -eq 2 && "$out" == *"expected NONE, SIGN or ENCRYPT"* && ! -e "$work/bad" ]] ||
+  fail "a sample protection kind the standard has not: exit $rc: $out"
+pass "governance: everything encrypted, nobody unauthenticated, every topic under access control"
+
 # the grants: every topic of topics.hpp, written by exactly the identities of the data flow
 publishers() {  # TOPIC: the identities whose permissions publish it
   local n out=""

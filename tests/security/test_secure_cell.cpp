@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <thread>
 
@@ -45,6 +46,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 /// cell-pki takes a minute.
 struct Pki {
   std::string dir, other, forged, log;
+  std::string unprotected_samples;  // a cell like dir, its governance's samples unprotected
   bool ok = false;
   std::string error;
 };
@@ -56,10 +58,12 @@ Pki& pki() {
     k.dir = base + "/cell";
     k.other = base + "/other";
     k.forged = base + "/forged";
+    k.unprotected_samples = base + "/unprotected-samples";
     k.log = base + "/cell-pki.log";
     const std::string done = base + "/complete";
     std::error_code ec;
-    if (fs::exists(done) && fs::last_write_time(done, ec) > fs::last_write_time(CELL_PKI_SCRIPT, ec)) {
+    if (fs::exists(done) && fs::exists(k.unprotected_samples) &&
+        fs::last_write_time(done, ec) > fs::last_write_time(CELL_PKI_SCRIPT, ec)) {
       k.ok = true;
       return k;
     }
@@ -69,6 +73,7 @@ Pki& pki() {
     const std::string quiet = " >>" + k.log + " 2>&1";
     if (run(pki_tool + " init " + k.dir + " --cell test" + quiet) != 0 ||
         run(pki_tool + " init " + k.other + " --cell test" + quiet) != 0 ||
+        run(pki_tool + " init " + k.unprotected_samples + " --cell test --data-protection NONE" + quiet) != 0 ||
         run(pki_tool + " issue " + k.dir +
             " expired --role cell-force --not-before 20200101000000Z --not-after 20200102000000Z" + quiet) != 0) {
       k.error = "cell-pki failed: " + read_file(k.log);
@@ -104,17 +109,40 @@ Pki& pki() {
 
 /// Every process of this test uses the secure one-host profile and the cell's security
 /// directory; each service its own identity (its name).
-void use_secure_cell() {
+void use_secure_cell(const std::string& security_dir) {
   setenv("FASTDDS_DEFAULT_PROFILES_FILE", CELL_SECURE_PROFILES, 1);
-  setenv("CELL_SECURITY_DIR", pki().dir.c_str(), 1);
+  setenv("CELL_SECURITY_DIR", security_dir.c_str(), 1);
   unsetenv("CELL_IDENTITY");
+}
+
+/// The GUID prefix of the participant that writes cell/task/status (cell-force), in hex: what
+/// an attacker reads from the RTPS header of any message of cell-force.
+std::string task_status_writer_prefix(int domain) {
+  cell::dds::Participant p(domain, "cell-test-guid", "", "operator");
+  cell::dds::Reader<msg::TaskStatusPubSubType> reader(p, topics::kTaskStatus, qos::kStatusReader);
+  msg::TaskStatus status;
+  eprosima::fastdds::dds::SampleInfo info;
+  const auto until = std::chrono::steady_clock::now() + 30s;
+  while (std::chrono::steady_clock::now() < until) {
+    reader.wait(100ms);
+    while (reader.get()->take_next_sample(&status, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::ostringstream hex;
+      for (int i = 0; i < 12; ++i)
+        hex << std::hex << std::setw(2) << std::setfill('0') << int(uint8_t(info.publication_handle.value[i]));
+      return hex.str();
+    }
+  }
+  return "";
 }
 
 class SecureCell : public ::testing::Test {
  protected:
+  virtual std::string security_dir() const { return pki().dir; }
+
   void SetUp() override {
     ASSERT_TRUE(pki().ok) << pki().error;
-    use_secure_cell();
+    use_secure_cell(security_dir());
     procs_ = std::make_unique<test::CellProcesses>(CELL_SERVICES_DIR, CELL_CONFIG_FILE, test::test_log_dir());
     procs_->start_all(kServices);
     client_ = std::make_unique<test::CellClient>(procs_->domain(), "operator");
@@ -148,6 +176,45 @@ class SecureCell : public ::testing::Test {
     const int st = intruder.wait();
     out = read_file(log);
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  }
+
+  /// Sends commands forged in cell-force's name from a process with no DDS participant.
+  int forge_command(std::string& out) {
+    const std::string prefix = task_status_writer_prefix(procs_->domain());
+    if (prefix.empty()) {
+      out = "no cell/task/status from cell-force within 30 s";
+      return -1;
+    }
+    const std::string log = test::test_log_dir() + "/intruder-forged-command.log";
+    ChildProcess intruder("cell-intruder",
+                          {CELL_INTRUDER, "--domain", std::to_string(procs_->domain()), "--forge-command", prefix,
+                           "--seconds", "3"},
+                          {}, log);
+    const int st = intruder.wait();
+    out = read_file(log);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  }
+
+  /// The robot did not move: every state for a while is at the pose it had `before`, and
+  /// none is in a mode that follows commands (a stop for want of data, on a loaded machine,
+  /// is not the attacker's doing and moves nothing).
+  void expect_still(const msg::RobotState& before, const std::string& attack) {
+    const auto states = client_->collect_states(300ms);
+    ASSERT_FALSE(states.empty()) << "no robot state after " << attack;
+    for (const auto& s : states) {
+      for (int i = 0; i < 3; ++i)
+        ASSERT_NEAR(s.pose()[i], before.pose()[i], 2e-4) << "the robot moved (axis " << i << ") during " << attack;
+      ASSERT_NE(s.mode(), msg::MODE_TWIST) << attack;
+      ASSERT_NE(s.mode(), msg::MODE_POSE) << attack;
+    }
+  }
+
+  /// The robot moved more than 1 cm up from `before` within 20 s.
+  bool moved_up(const msg::RobotState& before) {
+    const auto until = std::chrono::steady_clock::now() + 20s;
+    while (std::chrono::steady_clock::now() < until)
+      if (client_->latest_state().pose()[2] - before.pose()[2] > 0.01) return true;
+    return false;
   }
 
   std::vector<std::string> files_of(const std::string& dir, const std::string& identity) const {
@@ -201,18 +268,19 @@ TEST_F(SecureCell, EveryAttackIsRefusedAndTheRobotDoesNotMove) {
     const int rc = intrude(a, out);
     EXPECT_NE(rc, 0) << "the attack reached the cell: " << out;
     EXPECT_NE(out.find("REFUSED"), std::string::npos) << "no refusal in the intruder's log: " << out;
-    // the robot did not move: every state since is at the pose it had before, and none is
-    // in a mode that follows commands (a stop for want of data, on a loaded machine, is not
-    // the attacker's doing and moves nothing)
-    const auto states = client_->collect_states(300ms);
-    ASSERT_FALSE(states.empty()) << "no robot state after the attack";
-    for (const auto& s : states) {
-      for (int i = 0; i < 3; ++i)
-        ASSERT_NEAR(s.pose()[i], before.pose()[i], 2e-4) << "the robot moved (axis " << i << ") during " << a.name;
-      ASSERT_NE(s.mode(), msg::MODE_TWIST) << a.name;
-      ASSERT_NE(s.mode(), msg::MODE_POSE) << a.name;
-    }
+    expect_still(before, a.name);
   }
+}
+
+TEST_F(SecureCell, ACommandForgedInCellForcesNameWithoutAnIdentityDoesNotMoveTheRobot) {
+  // Fast DDS 2.9.1 takes an RTPS message without protection from a participant whose
+  // messages are protected; what refuses the forged sample is its reader's decryption of the
+  // payload, which the governance's data protection turns on (the control below).
+  const msg::RobotState before = client_->latest_state();
+  std::string out;
+  ASSERT_EQ(forge_command(out), 0) << out;
+  ASSERT_NE(out.find("FORGED"), std::string::npos) << out;
+  expect_still(before, "the forged command");
 }
 
 TEST_F(SecureCell, AnIntruderWithTheOperatorsIdentityIsAcceptedSoTheAttacksAreRealOnes) {
@@ -222,13 +290,24 @@ TEST_F(SecureCell, AnIntruderWithTheOperatorsIdentityIsAcceptedSoTheAttacksAreRe
   const msg::RobotState before = client_->latest_state();
   std::string out;
   EXPECT_EQ(intrude(a, out), 0) << out;
-  bool moved = false;
-  const auto until = std::chrono::steady_clock::now() + 20s;
-  while (!moved && std::chrono::steady_clock::now() < until) {
-    const msg::RobotState s = client_->latest_state();
-    moved = std::abs(s.pose()[2] - before.pose()[2]) > 0.01;
-  }
-  EXPECT_TRUE(moved) << "the operator's task request did not move the robot";
+  EXPECT_TRUE(moved_up(before)) << "the operator's task request did not move the robot";
+}
+
+/// The same cell with its governance's samples unprotected (data_protection_kind NONE), whole
+/// messages still encrypted: the control of the forged command.
+class SecureCellWithUnprotectedSamples : public SecureCell {
+ protected:
+  std::string security_dir() const override { return pki().unprotected_samples; }
+};
+
+TEST_F(SecureCellWithUnprotectedSamples, ACommandForgedInCellForcesNameMovesTheRobot) {
+  // If this fails, the forgery no longer reaches cell-motion even with unprotected samples
+  // (a Fast DDS that refuses unprotected messages from a protected participant, say): then
+  // the test above no longer shows what the data protection does.
+  const msg::RobotState before = client_->latest_state();
+  std::string out;
+  ASSERT_EQ(forge_command(out), 0) << out;
+  EXPECT_TRUE(moved_up(before)) << "the forged command did not move the robot: " << out;
 }
 
 TEST_F(SecureCell, TheMonitorReadsTheRobotStateButCannotRequestATask) {
@@ -283,7 +362,7 @@ class SecureServiceStart : public ::testing::Test {
  protected:
   void SetUp() override {
     ASSERT_TRUE(pki().ok) << pki().error;
-    use_secure_cell();
+    use_secure_cell(pki().dir);
     dir_ = test::test_log_dir() + "/security";
     fs::remove_all(dir_);
     fs::create_directories(dir_ + "/cell-force");

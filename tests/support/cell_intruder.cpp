@@ -1,15 +1,23 @@
 // cell-intruder: a test's attacker. A DDS participant that tries to move a secure cell's
 // robot: it writes cell/task/request ("move" away from where the robot is) or
 // cell/robot/command (a pose away), with whatever security files it is given and none of
-// the cell's own checks (an attacker does not run them).
+// the cell's own checks (an attacker does not run them). Or, with --forge-command, no
+// participant at all: RTPS datagrams of its own making that claim to come from cell-force's
+// command writer (its GUID prefix, which every message of cell-force carries in clear, and
+// each entity id Fast DDS may have given that writer), an unencrypted cell/robot/command
+// sample to the user-traffic port of each of the first 16 participants of the domain on
+// 127.0.0.1, 50 times a second.
 //
 //   cell-intruder --domain N --profiles FILE --topic task|command [--seconds S]
 //                 [--files IDENTITY_CA PERMISSIONS_CA GOVERNANCE CERT KEY PERMISSIONS]
+//   cell-intruder --domain N --forge-command GUID_PREFIX [--seconds S]
 // Without --files it has no identity at all. Prints what happened, and exits:
 //   0  a reader of the cell matched its writer: the attack reached the cell
+//      (--forge-command: the datagrams were sent; whether the cell took them, the robot tells)
 //   3  its participant was refused (Fast DDS did not accept its own files)
 //   4  its writer was refused (its permissions do not allow the topic)
 //   5  no reader matched within S seconds: the cell did not accept it
+//   1  --forge-command: a datagram could not be sent
 //   2  bad command line
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -17,11 +25,20 @@
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "cell/dds/security.hpp"
 #include "cell/dds/topics.hpp"
@@ -69,11 +86,95 @@ int attack(fdds::DomainParticipant* p, const char* topic_name, double seconds, F
   std::cout << "cell-intruder: REFUSED: no reader of " << topic_name << " matched in " << seconds << " s" << std::endl;
   return 5;
 }
+
+// A pose 2 cm above the start, as the command attack writes it.
+void fill_command(cell::msg::MotionCommand& c, uint64_t seq) {
+  c.header().seq(seq);
+  c.header().stamp_ns(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
+  c.kind(cell::msg::COMMAND_POSE);
+  c.pose({0.55, 0.0, 0.12, 0.0});
+  c.speed_limit({0.0, 0.0});
+}
+
+template <class T>
+void put(std::vector<uint8_t>& b, T v) {  // little endian, as the submessages' E flag says
+  for (size_t i = 0; i < sizeof v; ++i) b.push_back(static_cast<uint8_t>(static_cast<uint64_t>(v) >> (8 * i)));
+}
+
+/// One datagram: the RTPS header in `prefix`'s name, then one DATA submessage (RTPS 2.3,
+/// 9.4.5.3) per entity id Fast DDS gives a user writer (a per-participant counter 1..32,
+/// keyed or not), to any reader (ENTITYID_UNKNOWN), each holding `payload`.
+std::vector<uint8_t> forged_datagram(const std::array<uint8_t, 12>& prefix, const std::vector<uint8_t>& payload,
+                                     uint64_t sn) {
+  std::vector<uint8_t> d = {'R', 'T', 'P', 'S', 2, 3, 0x01, 0x0f};
+  d.insert(d.end(), prefix.begin(), prefix.end());
+  const size_t padded = (payload.size() + 3) & ~size_t(3);
+  for (unsigned counter = 1; counter <= 32; ++counter) {
+    for (uint8_t kind : {uint8_t(0x03), uint8_t(0x02)}) {
+      d.push_back(0x15);         // DATA
+      d.push_back(0x01 | 0x04);  // little endian, data present
+      put<uint16_t>(d, static_cast<uint16_t>(20 + padded));
+      put<uint16_t>(d, 0);   // extra flags
+      put<uint16_t>(d, 16);  // octets to inline QoS: none follows the sequence number
+      d.insert(d.end(), {0, 0, 0, 0});  // reader: unknown, every matched one
+      d.insert(d.end(), {0, 0, static_cast<uint8_t>(counter), kind});
+      put<int32_t>(d, static_cast<int32_t>(sn >> 32));
+      put<uint32_t>(d, static_cast<uint32_t>(sn));
+      d.insert(d.end(), payload.begin(), payload.end());
+      d.resize(d.size() + (padded - payload.size()), 0);
+    }
+  }
+  return d;
+}
+
+int forge_command(int domain, const std::string& prefix_hex, double seconds) {
+  std::array<uint8_t, 12> prefix{};
+  if (prefix_hex.size() != 24 || prefix_hex.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
+    return usage("--forge-command: '" + prefix_hex + "': expected a GUID prefix of 24 hexadecimal digits");
+  for (size_t i = 0; i < 12; ++i) prefix[i] = static_cast<uint8_t>(std::stoul(prefix_hex.substr(2 * i, 2), nullptr, 16));
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) {
+    std::perror("cell-intruder: socket");
+    return 1;
+  }
+  cell::msg::MotionCommandPubSubType type;
+  cell::msg::MotionCommand command;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  uint64_t sent = 0;
+  // sequence numbers far above the writer's own: a best-effort reader takes any newer one
+  for (uint64_t seq = 1; std::chrono::steady_clock::now() < until; ++seq) {
+    fill_command(command, (uint64_t(1) << 40) + seq);
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&command)());
+    type.serialize(&command, &payload);
+    const std::vector<uint8_t> bytes(payload.data, payload.data + payload.length);
+    const std::vector<uint8_t> datagram = forged_datagram(prefix, bytes, (uint64_t(1) << 40) + seq);
+    for (int participant = 0; participant < 16; ++participant) {  // the first 16 of the host
+      sockaddr_in to{};
+      to.sin_family = AF_INET;
+      to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+      to.sin_port = htons(static_cast<uint16_t>(7400 + 250 * domain + 11 + 2 * participant));  // user unicast
+      if (sendto(fd, datagram.data(), datagram.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to) < 0 &&
+          errno != ECONNREFUSED) {
+        std::perror("cell-intruder: sendto");
+        close(fd);
+        return 1;
+      }
+      ++sent;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  close(fd);
+  std::cout << "cell-intruder: FORGED " << sent << " datagrams of cell/robot/command in the name of " << prefix_hex
+            << std::endl;
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   int domain = -1;
-  std::string profiles, topic;
+  std::string profiles, topic, forged_prefix;
   double seconds = 5;
   bool secure = false;
   cell::dds::SecurityFiles files;
@@ -85,6 +186,8 @@ int main(int argc, char** argv) {
       profiles = argv[++i];
     else if (a == "--topic" && i + 1 < argc)
       topic = argv[++i];
+    else if (a == "--forge-command" && i + 1 < argc)
+      forged_prefix = argv[++i];
     else if (a == "--seconds" && i + 1 < argc)
       seconds = std::atof(argv[++i]);
     else if (a == "--files" && i + 6 < argc) {
@@ -98,6 +201,10 @@ int main(int argc, char** argv) {
       files.permissions = argv[++i];
     } else
       return usage("unknown argument '" + a + "'");
+  }
+  if (!forged_prefix.empty()) {
+    if (domain < 0 || domain > 232 || !(seconds > 0)) return usage("give --domain N (0 to 232) and --seconds S > 0");
+    return forge_command(domain, forged_prefix, seconds);
   }
   if (domain < 0 || profiles.empty() || (topic != "task" && topic != "command") || !(seconds > 0))
     return usage("give --domain N, --profiles FILE, --topic task|command");
@@ -131,13 +238,7 @@ int main(int argc, char** argv) {
     });
   } else {
     rc = attack<cell::msg::MotionCommandPubSubType>(p, cell::topics::kRobotCommand, seconds, [](auto& c, uint64_t seq) {
-      c.header().seq(seq);
-      c.header().stamp_ns(
-          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-              .count());
-      c.kind(cell::msg::COMMAND_POSE);
-      c.pose({0.55, 0.0, 0.12, 0.0});  // 2 cm above the start
-      c.speed_limit({0.0, 0.0});
+      fill_command(c, seq);
     });
   }
   p->delete_contained_entities();
