@@ -12,6 +12,7 @@
 
 #include "cell/core/config.hpp"
 #include "cell/core/config_edit.hpp"
+#include "cell/core/number_text.hpp"
 #include "cell/core/text.hpp"
 
 namespace cell::calibration {
@@ -27,12 +28,6 @@ Eigen::Vector2d rotate(double alpha, const Eigen::Vector2d& v) {
 }
 
 std::string contact_name(std::size_t i) { return "contact " + std::to_string(i + 1); }
-
-std::string number_text(double v, int digits = 12) {
-  std::ostringstream s;
-  s << std::setprecision(digits) << v;
-  return s.str();
-}
 
 }  // namespace
 
@@ -217,7 +212,7 @@ constexpr const char* kYawPath = "sensor.sensor_yaw_deg";
 
 std::string yaw_text(double alpha_deg, const std::string& origin) {
   if (!std::isfinite(alpha_deg) || alpha_deg < -180.0 || alpha_deg > 180.0)
-    throw ConfigError(origin + ": " + kYawPath + ": expected a number in [-180, 180], got " + number_text(alpha_deg));
+    throw ConfigError(origin + ": " + kYawPath + ": expected a number in [-180, 180], got " + number_text(alpha_deg, 12));
   char text[64];
   std::snprintf(text, sizeof text, "%.6f", alpha_deg);
   return std::string(text) == "-0.000000" ? "0.000000" : text;

@@ -9,12 +9,6 @@
 
 namespace cell {
 namespace {
-std::string number_text(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 bool parse_integer(const std::string& text, long long& out) {
   if (text.empty()) return false;
   errno = 0;

@@ -3,8 +3,16 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <iomanip>
+#include <sstream>
 
 namespace cell {
+
+std::string number_text(double v, int significant_digits) {
+  std::ostringstream s;
+  s << std::setprecision(significant_digits) << v;
+  return s.str();
+}
 
 bool parse_finite_number(const std::string& text, double& out) {
   char* end = nullptr;
