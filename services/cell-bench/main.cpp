@@ -693,7 +693,9 @@ int main(int argc, char** argv) {
                             (kind == "SIGN_WITH_ORIGIN_AUTHENTICATION" || kind == "ENCRYPT_WITH_ORIGIN_AUTHENTICATION");
         if (kind != "NONE" && kind != "SIGN" && kind != "ENCRYPT" && !origin)
           throw UsageError(a + ": '" + kind + "' (allowed: NONE, SIGN, ENCRYPT" +
-                           (a == "--rtps-protection" ? ", SIGN_WITH_ORIGIN_AUTHENTICATION, ENCRYPT_WITH_ORIGIN_AUTHENTICATION" : "") +
+                           (a == "--rtps-protection"
+                                ? ", SIGN_WITH_ORIGIN_AUTHENTICATION, ENCRYPT_WITH_ORIGIN_AUTHENTICATION"
+                                : "") +
                            ")");
         governance_options += " " + a + " " + kind;
       } else if (a == "--secure-profiles") {
@@ -774,8 +776,7 @@ int main(int argc, char** argv) {
     }
     fs::remove_all(security_dir, ec);
     const std::string to_log = " >'" + log + "' 2>&1";
-    if (std::system((pki + " init '" + security_dir + "' --cell bench" + governance_options + to_log)
-                        .c_str()) != 0 ||
+    if (std::system((pki + " init '" + security_dir + "' --cell bench" + governance_options + to_log).c_str()) != 0 ||
         std::system((pki + " issue '" + security_dir + "' cell-bench --role bench >>'" + log + "' 2>&1").c_str()) !=
             0 ||
         std::system(

@@ -186,10 +186,10 @@ class SecureCell : public ::testing::Test {
       return -1;
     }
     const std::string log = test::test_log_dir() + "/intruder-forged-command.log";
-    ChildProcess intruder("cell-intruder",
-                          {CELL_INTRUDER, "--domain", std::to_string(procs_->domain()), "--forge-command", prefix,
-                           "--seconds", "3"},
-                          {}, log);
+    ChildProcess intruder(
+        "cell-intruder",
+        {CELL_INTRUDER, "--domain", std::to_string(procs_->domain()), "--forge-command", prefix, "--seconds", "3"}, {},
+        log);
     const int st = intruder.wait();
     out = read_file(log);
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;

@@ -116,8 +116,8 @@ std::vector<uint8_t> forged_datagram(const std::array<uint8_t, 12>& prefix, cons
       d.push_back(0x15);         // DATA
       d.push_back(0x01 | 0x04);  // little endian, data present
       put<uint16_t>(d, static_cast<uint16_t>(20 + padded));
-      put<uint16_t>(d, 0);   // extra flags
-      put<uint16_t>(d, 16);  // octets to inline QoS: none follows the sequence number
+      put<uint16_t>(d, 0);              // extra flags
+      put<uint16_t>(d, 16);             // octets to inline QoS: none follows the sequence number
       d.insert(d.end(), {0, 0, 0, 0});  // reader: unknown, every matched one
       d.insert(d.end(), {0, 0, static_cast<uint8_t>(counter), kind});
       put<int32_t>(d, static_cast<int32_t>(sn >> 32));
@@ -133,7 +133,8 @@ int forge_command(int domain, const std::string& prefix_hex, double seconds) {
   std::array<uint8_t, 12> prefix{};
   if (prefix_hex.size() != 24 || prefix_hex.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
     return usage("--forge-command: '" + prefix_hex + "': expected a GUID prefix of 24 hexadecimal digits");
-  for (size_t i = 0; i < 12; ++i) prefix[i] = static_cast<uint8_t>(std::stoul(prefix_hex.substr(2 * i, 2), nullptr, 16));
+  for (size_t i = 0; i < 12; ++i)
+    prefix[i] = static_cast<uint8_t>(std::stoul(prefix_hex.substr(2 * i, 2), nullptr, 16));
   const int fd = socket(AF_INET, SOCK_DGRAM, 0);
   if (fd < 0) {
     std::perror("cell-intruder: socket");
@@ -237,9 +238,8 @@ int main(int argc, char** argv) {
       r.parameters(ps);
     });
   } else {
-    rc = attack<cell::msg::MotionCommandPubSubType>(p, cell::topics::kRobotCommand, seconds, [](auto& c, uint64_t seq) {
-      fill_command(c, seq);
-    });
+    rc = attack<cell::msg::MotionCommandPubSubType>(p, cell::topics::kRobotCommand, seconds,
+                                                    [](auto& c, uint64_t seq) { fill_command(c, seq); });
   }
   p->delete_contained_entities();
   factory->delete_participant(p);

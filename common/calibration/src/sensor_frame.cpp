@@ -212,7 +212,8 @@ constexpr const char* kYawPath = "sensor.sensor_yaw_deg";
 
 std::string yaw_text(double alpha_deg, const std::string& origin) {
   if (!std::isfinite(alpha_deg) || alpha_deg < -180.0 || alpha_deg > 180.0)
-    throw ConfigError(origin + ": " + kYawPath + ": expected a number in [-180, 180], got " + number_text(alpha_deg, 12));
+    throw ConfigError(origin + ": " + kYawPath + ": expected a number in [-180, 180], got " +
+                      number_text(alpha_deg, 12));
   char text[64];
   std::snprintf(text, sizeof text, "%.6f", alpha_deg);
   return std::string(text) == "-0.000000" ? "0.000000" : text;
