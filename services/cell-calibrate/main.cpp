@@ -39,7 +39,6 @@
 // written; 1 the configuration could not be written, the simulation failed, or (--cell)
 // no cell answered on the domain.
 
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -83,13 +82,6 @@ const char* kUsage =
 [[noreturn]] void usage_error(const std::string& what) {
   std::cerr << "cell-calibrate: " << what << " (see cell-calibrate --help)" << std::endl;
   std::exit(2);
-}
-
-bool parse_integer(const std::string& text, long long lo, long long hi, long long& out) {
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtoll(text.c_str(), &end, 10);
-  return !text.empty() && end == text.c_str() + text.size() && errno == 0 && out >= lo && out <= hi;
 }
 
 struct Options {
@@ -164,9 +156,12 @@ Options parse(int argc, char** argv) {
   if (!o.cell.empty() && o.seed_given) usage_error("--seed goes with --simulate");
   if (!o.cell.empty() && o.domain < 0) {
     const char* env = std::getenv("CELL_DOMAIN");
-    long long n = 0;
-    if (!env || !parse_integer(env, 0, 232, n)) usage_error("--cell needs --domain N (or $CELL_DOMAIN)");
-    o.domain = static_cast<int>(n);
+    if (!env) usage_error("--cell needs --domain N (or $CELL_DOMAIN)");
+    try {
+      o.domain = parse_domain_id(env, "$CELL_DOMAIN");
+    } catch (const UsageError& e) {
+      usage_error(std::string("--cell needs --domain N (or $CELL_DOMAIN): ") + e.what());
+    }
   }
   return o;
 }

@@ -16,6 +16,7 @@ cell_unit_test(unit_atomic_file     core/test_atomic_file.cpp           cell::co
 cell_unit_test(unit_config_edit     core/test_config_edit.cpp           cell::core)
 cell_unit_test(unit_text            core/test_text.cpp                  cell::core)
 cell_unit_test(unit_number_text     core/test_number_text.cpp           cell::core)
+cell_unit_test(unit_campaign        evaluation/test_campaign.cpp        cell::evaluation)
 cell_unit_test(unit_scara           kinematics/test_scara.cpp           cell::kinematics)
 cell_unit_test(unit_control         control/test_control.cpp            cell::control)
 cell_unit_test(unit_wrench_pipeline sensing/test_wrench_pipeline.cpp    cell::sensing)

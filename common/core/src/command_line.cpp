@@ -8,16 +8,6 @@
 #include "cell/core/number_text.hpp"
 
 namespace cell {
-namespace {
-bool parse_integer(const std::string& text, long long& out) {
-  if (text.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  out = std::strtoll(text.c_str(), &end, 10);
-  return errno == 0 && end != text.c_str() && *end == '\0';
-}
-}  // namespace
-
 int parse_domain_id(const std::string& text, const std::string& what) {
   long long d = 0;
   if (!parse_integer(text, d) || d < 0 || d > 232)

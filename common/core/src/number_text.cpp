@@ -14,6 +14,13 @@ std::string number_text(double v, int significant_digits) {
   return s.str();
 }
 
+bool parse_integer(const std::string& text, long long& out) {
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtoll(text.c_str(), &end, 10);
+  return !text.empty() && end != text.c_str() && *end == '\0' && errno == 0;
+}
+
 bool parse_finite_number(const std::string& text, double& out) {
   char* end = nullptr;
   errno = 0;

@@ -25,6 +25,18 @@ TEST(NumberText, RefusesWhatIsNotOneFiniteNumber) {
     EXPECT_FALSE(cell::parse_finite_number(bad, v)) << "'" << bad << "'";
 }
 
+TEST(NumberText, ReadsAWholeIntegerOrNothing) {
+  long long n = 0;
+  EXPECT_TRUE(cell::parse_integer("232", n));
+  EXPECT_EQ(n, 232);
+  EXPECT_TRUE(cell::parse_integer("-7", n));
+  EXPECT_EQ(n, -7);
+  EXPECT_TRUE(cell::parse_integer("9223372036854775807", n));
+  EXPECT_EQ(n, 9223372036854775807LL);
+  for (const char* bad : {"", " ", "1.5", "1e3", "12x", "0x10", "9223372036854775808", "-", "4 "})
+    EXPECT_FALSE(cell::parse_integer(bad, n)) << "'" << bad << "'";
+}
+
 TEST(NumberText, WritesAtMostTheDigitsAsked) {
   EXPECT_EQ(cell::number_text(0.1), "0.1");
   EXPECT_EQ(cell::number_text(180), "180");

@@ -6,6 +6,10 @@
 
 namespace cell {
 
+/// Reads the whole of `text` as a decimal integer: nothing left over, no overflow. White
+/// space before it is skipped, as strtoll does. False (and `out` unspecified) otherwise.
+bool parse_integer(const std::string& text, long long& out);
+
 /// `v` for a message: `significant_digits` digits at most (as iostreams print it: 0.1, 1e+20).
 std::string number_text(double v, int significant_digits = 6);
 
