@@ -56,6 +56,15 @@ done
   "$pki" governance "$work/sign" >/dev/null 2>&1 &&
   grep -q "<rtps_protection_kind>SIGN_WITH_ORIGIN_AUTHENTICATION</rtps_protection_kind>" "$work/sign/governance.xml" ||
   fail "--rtps-protection SIGN_WITH_ORIGIN_AUTHENTICATION not written, or not kept when the governance is re-signed"
+"$pki" governance "$work/sign" --rtps-protection NONE --data-protection SIGN >/dev/null 2>&1 &&
+  grep -q "<rtps_protection_kind>NONE</rtps_protection_kind>" "$work/sign/governance.xml" &&
+  grep -q "<data_protection_kind>SIGN</data_protection_kind>" "$work/sign/governance.xml" &&
+  openssl smime -verify -in "$work/sign/governance.p7s" -CAfile "$work/sign/permissions_ca.pem" -out /dev/null 2>/dev/null ||
+  fail "governance --rtps-protection NONE --data-protection SIGN: not written or not signed"
+out=$("$pki" governance "$work/sign" --rtps-protection SOMETIMES 2>&1); rc=$?
+[[ $rc -eq 2 && "$out" == *"expected NONE, SIGN, ENCRYPT"* ]] &&
+  grep -q "<rtps_protection_kind>NONE</rtps_protection_kind>" "$work/sign/governance.xml" ||
+  fail "governance with a bad kind: exit $rc, $out (or the governance changed)"
 out=$("$pki" init "$work/bad" --data-protection ENCRYPT_WITH_ORIGIN_AUTHENTICATION 2>&1); rc=$?
 [[ $rc -eq 2 && "$out" == *"expected NONE, SIGN or ENCRYPT"* && ! -e "$work/bad" ]] ||
   fail "a sample protection kind the standard has not: exit $rc: $out"
