@@ -90,18 +90,17 @@ namespace {
 const char* kUsage =
     "usage: cell-bench [options]\n"
     "  --transports LIST     comma-separated, of default, shm, real, secure, shm-secure, bridged and\n"
-    "                        NAME=FILE\n"
-    "                        (default: default,shm,real): default runs --profiles as they are; shm\n"
-    "                        the same profiles over Fast DDS's shared-memory transport instead of\n"
-    "                        theirs; real the default through the bcap and netft drivers against\n"
-    "                        cell-sim's emulators (cell-sim-real-drivers.yaml beside --config; the\n"
-    "                        arm's 8 ms cycle comes on top of the end to end, which ends at\n"
-    "                        cell-motion); secure the secure profiles (DDS-Security, a PKI made by\n"
-    "                        scripts/cell-pki in OUT/pki); shm-secure the secure profiles over shared\n"
-    "                        memory; bridged the default with cellctl bridge\n"
-    "                        running and a Foxglove client subscribed to every channel;\n"
-    "                        NAME=FILE the profiles in FILE as they\n"
-    "                        are, reported as NAME (e.g. the profiles before a change)\n"
+    "                        NAME=FILE (default: default,shm,real): default runs --profiles as they\n"
+    "                        are; shm the same profiles over Fast DDS's shared-memory transport\n"
+    "                        instead of theirs; real the default through the bcap and netft drivers\n"
+    "                        against cell-sim's emulators (cell-sim-real-drivers.yaml beside\n"
+    "                        --config; the arm's 8 ms cycle comes on top of the end to end, which\n"
+    "                        ends at cell-motion); secure the secure profiles (DDS-Security, a PKI\n"
+    "                        made by scripts/cell-pki in OUT/pki); shm-secure the secure profiles\n"
+    "                        over shared memory; bridged the default with cellctl bridge running\n"
+    "                        and a Foxglove client subscribed to every channel; NAME=FILE the\n"
+    "                        profiles in FILE as they are, reported as NAME (e.g. the profiles\n"
+    "                        before a change)\n"
     "  --secure-profiles FILE  the secure runs' profiles (default BUILD/deploy/dds/profiles-secure.xml)\n"
     "  --rtps-protection K   the secure runs' governance, whole messages: NONE, SIGN, ENCRYPT,\n"
     "                        SIGN_WITH_ORIGIN_AUTHENTICATION or ENCRYPT_WITH_ORIGIN_AUTHENTICATION\n"
@@ -666,9 +665,8 @@ int main(int argc, char** argv) {
           if (!named && t != "default" && t != "shm" && t != "real" && t != "secure" && t != "shm-secure" &&
               t != "bridged")
             throw UsageError("--transports: unknown transport '" + t +
-                             "' (allowed: default, shm, real, secure, shm-secure, bridged, NAME=FILE with NAME of "
-                             "a-z, "
-                             "0-9, '-', '_')");
+                             "' (allowed: default, shm, real, secure, shm-secure, bridged, NAME=FILE with NAME "
+                             "of a-z, 0-9, '-', '_')");
           if (std::find(transports.begin(), transports.end(), name) != transports.end())
             throw UsageError("--transports: '" + name + "' given twice");
           if (named) {
