@@ -11,6 +11,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastrtps/types/TypeObjectFactory.h>
 
+#include <chrono>
 #include <cstring>
 #include <iostream>
 #include <thread>
@@ -68,7 +69,7 @@ class Forwarder : public fdds::DataReaderListener {
 /// unchanged.
 class RequestRelay {
  public:
-  explicit RequestRelay(ix::Graph& g) : g_(g) {
+  explicit RequestRelay(ix::Graph& g) : g_(g), created_(std::chrono::steady_clock::now()) {
     const std::string type_name = "cell::msg::TaskRequest";
     ix::RawPubSubType* raw = nullptr;
     fdds::Topic* topic = raw_topic(g, topics::kTaskRequest, type_name, 4096, &raw);
@@ -107,12 +108,15 @@ class RequestRelay {
       ok = false;
     }
     if (!ok) return "the bytes do not decode as a cell::msg::TaskRequest (CDR with its encapsulation header)";
-    // a request written before cell-force's reader matched would be lost without a word
+    // A request written before cell-force's reader matched would be lost without a word. In
+    // the bridge's first seconds discovery may still be under way: wait for the match until
+    // kDiscoveryWait after the start. Later, no reader is no cell-force, said at once: this
+    // runs on the server's thread, which every client's data goes through.
     fdds::PublicationMatchedStatus matched;
-    for (int i = 0; i < 100; ++i) {
-      writer_->get_publication_matched_status(matched);
-      if (matched.current_count > 0) break;
+    writer_->get_publication_matched_status(matched);
+    while (matched.current_count == 0 && std::chrono::steady_clock::now() < created_ + kDiscoveryWait) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      writer_->get_publication_matched_status(matched);
     }
     if (matched.current_count == 0)
       return std::string("no reader of ") + topics::kTaskRequest +
@@ -127,7 +131,9 @@ class RequestRelay {
   }
 
  private:
+  static constexpr std::chrono::seconds kDiscoveryWait{2};
   ix::Graph& g_;
+  const std::chrono::steady_clock::time_point created_;
   fdds::DataWriter* writer_ = nullptr;
   std::mutex mutex_;
 };

@@ -176,6 +176,29 @@ TEST_F(FoxgloveBridge, AClientPublishesATaskOnlyWhenTheBridgeAllowsIt) {
   EXPECT_NEAR(st.final_pose()[2], 0.07, 0.001);
 }
 
+TEST_F(FoxgloveBridge, WithCellForceGoneAClientsTaskRequestIsRefusedAtOnceSayingSo) {
+  const int port = start_bridge({"--allow-publish"});
+  ASSERT_GT(port, 0);
+  const auto bridge_started = std::chrono::steady_clock::now();
+  ASSERT_TRUE(WIFEXITED(procs_->signal_and_wait("cell-force", SIGTERM)));
+  // the bridge's writer no longer matched, as a writer of the test's sees it
+  cell::dds::Writer<msg::TaskRequestPubSubType> probe(client_->participant(), topics::kTaskRequest,
+                                                      qos::kRequestWriter);
+  ASSERT_TRUE(test::wait_until([&] { return probe.matched() == 0; }, 30s)) << "cell-force's reader still matched";
+  // past the bridge's first 2 s, in which it waits for discovery
+  std::this_thread::sleep_until(bridge_started + 2500ms);
+  const std::string log = test::test_log_dir() + "/no-cell-force.log";
+  const std::string request = R"({"task_id": 4343, "action": 0, "strategy": "move", "parameters": []})";
+  auto publisher =
+      node_client({"--url", "ws://127.0.0.1:" + std::to_string(port), "--publish", "cell/task/request", "--idl",
+                   CELL_IDL_FILE, "--schema-name", "cell::msg::TaskRequest", "--message", request, "--seconds", "20"},
+                  log);
+  // the client waits 1 s after writing for the server's word: an error within it is exit 3
+  EXPECT_EQ(test::wait_exit(*publisher, 30s), 3) << read_file(log) << read_file(bridge_log_);
+  EXPECT_NE(read_file(log).find("no reader of cell/task/request (is cell-force running?)"), std::string::npos)
+      << read_file(log);
+}
+
 TEST_F(FoxgloveBridge, AStuckClientIsDroppedAndAnotherKeepsTheFullRate) {
   const int port = start_bridge({"--max-backlog-mb", "0.05"});
   ASSERT_GT(port, 0);
