@@ -102,11 +102,8 @@ const char* kUsage =
     "                        profiles in FILE as they are, reported as NAME (e.g. the profiles\n"
     "                        before a change)\n"
     "  --secure-profiles FILE  the secure runs' profiles (default BUILD/deploy/dds/profiles-secure.xml)\n"
-    "  --rtps-protection K   the secure runs' governance, whole messages: NONE, SIGN, ENCRYPT,\n"
-    "                        SIGN_WITH_ORIGIN_AUTHENTICATION or ENCRYPT_WITH_ORIGIN_AUTHENTICATION\n"
-    "                        (default: cell-pki's)\n"
-    "  --data-protection K   the secure runs' governance, samples: NONE, SIGN or ENCRYPT\n"
-    "                        (default: cell-pki's)\n"
+    "  --rtps-protection K   the secure runs' governance, whole messages; --data-protection K, the\n"
+    "                        samples' (the kinds of scripts/cell-pki init; default: cell-pki's)\n"
     "  --samples N           answered wrench samples to collect per transport (default 10000)\n"
     "  --pingpong N          ping-pong round trips per transport (default 10000)\n"
     "  --cyclictest-loops N  1 kHz wake-ups measured by cyclictest (default 10000)\n"
@@ -686,15 +683,11 @@ int main(int argc, char** argv) {
       } else if (a == "--settle-time") {
         base.settle_time = double(parse_count(a, value(), 1, 10));
       } else if (a == "--rtps-protection" || a == "--data-protection") {
+        // cell-pki judges the kind (its message, if it refuses, is this program's: below);
+        // here only that it is a word to hand it through the shell
         const std::string kind = value();
-        const bool origin = a == "--rtps-protection" &&
-                            (kind == "SIGN_WITH_ORIGIN_AUTHENTICATION" || kind == "ENCRYPT_WITH_ORIGIN_AUTHENTICATION");
-        if (kind != "NONE" && kind != "SIGN" && kind != "ENCRYPT" && !origin)
-          throw UsageError(a + ": '" + kind + "' (allowed: NONE, SIGN, ENCRYPT" +
-                           (a == "--rtps-protection"
-                                ? ", SIGN_WITH_ORIGIN_AUTHENTICATION, ENCRYPT_WITH_ORIGIN_AUTHENTICATION"
-                                : "") +
-                           ")");
+        if (kind.empty() || kind.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZ_") != std::string::npos)
+          throw UsageError(a + ": '" + kind + "' (a protection kind of the governance: see scripts/cell-pki init)");
         governance_options += " " + a + " " + kind;
       } else if (a == "--secure-profiles") {
         secure_profiles = fs::absolute(value()).string();
@@ -774,7 +767,15 @@ int main(int argc, char** argv) {
     }
     fs::remove_all(security_dir, ec);
     const std::string to_log = " >'" + log + "' 2>&1";
-    if (std::system((pki + " init '" + security_dir + "' --cell bench" + governance_options + to_log).c_str()) != 0 ||
+    const int init =
+        std::system((pki + " init '" + security_dir + "' --cell bench" + governance_options + to_log).c_str());
+    if (WIFEXITED(init) && WEXITSTATUS(init) == 2) {  // refused its arguments: say why, as a usage error
+      std::string why = read_text(log);
+      while (!why.empty() && why.back() == '\n') why.pop_back();
+      std::cerr << "cell-bench: " << why << std::endl;
+      return 2;
+    }
+    if (init != 0 ||
         std::system((pki + " issue '" + security_dir + "' cell-bench --role bench >>'" + log + "' 2>&1").c_str()) !=
             0 ||
         std::system(

@@ -27,7 +27,6 @@
 #include "cell/core/command_line.hpp"
 #include "cell/core/config.hpp"
 #include "cell/core/log.hpp"
-#include "cell/core/number_text.hpp"
 #include "cell/core/progress.hpp"
 #include "cell/learning/reference_trajectory.hpp"
 #include "cell/core/text.hpp"
@@ -69,12 +68,6 @@ const char* kUsage =
 [[noreturn]] void usage_error(const std::string& what) {
   std::cerr << "cell-eval: " << what << " (see cell-eval --help)" << std::endl;
   std::exit(2);
-}
-
-double parse_number(const std::string& text, const std::string& what) {
-  double v = 0.0;
-  if (!parse_finite_number(text, v)) throw UsageError(what + ": '" + text + "' is not a number");
-  return v;
 }
 
 std::string default_config(int phase, const std::string& variant) {
@@ -129,24 +122,20 @@ int main(int argc, char** argv) {
         timeout = cl.number(1e-3, 1e6);
       } else if (cl.is("--jobs")) {
         jobs = int(cl.integer(1, 64));
-      } else if (cl.is("--param") || cl.is("--sweep")) {
+      } else if (cl.is("--param") || cl.is("--sweep") || cl.is("--follow-param")) {
         const std::string a = cl.arg();
         const std::string v = cl.value();
         const auto eq = v.find('=');
         if (eq == std::string::npos || eq == 0) cl.fail("expected NAME=VALUE, got '" + v + "'");
-        if (a == "--param")
-          fixed.emplace_back(v.substr(0, eq), parse_number(v.substr(eq + 1), a));
+        const std::string name = v.substr(0, eq), value = v.substr(eq + 1);
+        if (a == "--sweep")
+          sweeps.emplace_back(name, evaluation::parse_value_list(value, a));
         else
-          sweeps.emplace_back(v.substr(0, eq), evaluation::parse_value_list(v.substr(eq + 1), a));
+          (a == "--param" ? fixed : follow_params).emplace_back(name, parse_number(value, a));
       } else if (cl.is("--csv")) {
         csv_path = cl.value();
       } else if (cl.is("--follow-learnt")) {
         follow_learnt = true;
-      } else if (cl.is("--follow-param")) {
-        const std::string v = cl.value();
-        const auto eq = v.find('=');
-        if (eq == std::string::npos || eq == 0) cl.fail("expected NAME=VALUE, got '" + v + "'");
-        follow_params.emplace_back(v.substr(0, eq), parse_number(v.substr(eq + 1), "--follow-param"));
       } else if (cl.is("--traces")) {
         traces_dir = cl.value();
       } else if (cl.is("--png")) {

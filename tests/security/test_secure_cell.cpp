@@ -117,8 +117,7 @@ void use_secure_cell(const std::string& security_dir) {
 
 /// The GUID prefix of the participant that writes cell/task/status (cell-force), in hex: what
 /// an attacker reads from the RTPS header of any message of cell-force.
-std::string task_status_writer_prefix(int domain) {
-  cell::dds::Participant p(domain, "cell-test-guid", "", "operator");
+std::string task_status_writer_prefix(cell::dds::Participant& p) {
   cell::dds::Reader<msg::TaskStatusPubSubType> reader(p, topics::kTaskStatus, qos::kStatusReader);
   msg::TaskStatus status;
   eprosima::fastdds::dds::SampleInfo info;
@@ -180,7 +179,7 @@ class SecureCell : public ::testing::Test {
 
   /// Sends commands forged in cell-force's name from a process with no DDS participant.
   int forge_command(std::string& out) {
-    const std::string prefix = task_status_writer_prefix(procs_->domain());
+    const std::string prefix = task_status_writer_prefix(client_->participant());
     if (prefix.empty()) {
       out = "no cell/task/status from cell-force within 30 s";
       return -1;

@@ -64,6 +64,12 @@ std::string CommandLine::value() {
   return args_[pos_];
 }
 
+double parse_number(const std::string& text, const std::string& what) {
+  double v = 0.0;
+  if (!parse_finite_number(text, v)) throw UsageError(what + ": '" + text + "' is not a number");
+  return v;
+}
+
 double CommandLine::number(double lo, double hi) {
   const std::string v = value();
   double x = 0;

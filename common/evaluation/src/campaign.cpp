@@ -13,18 +13,11 @@
 #include <thread>
 
 #include "cell/core/command_line.hpp"
-#include "cell/core/number_text.hpp"
 #include "cell/core/text.hpp"
 
 namespace cell::evaluation {
 
 namespace {
-
-double parse_number(const std::string& text, const std::string& what) {
-  double v = 0.0;
-  if (!parse_finite_number(text, v)) throw UsageError(what + ": '" + text + "' is not a number");
-  return v;
-}
 
 /// CSV text in double quotes: its own double quotes become single ones.
 std::string quoted(std::string text) {
@@ -246,7 +239,7 @@ void write_trace_index(std::ostream& out, const TableContext& what, const std::v
     const Case& c = cases.at(k / n);
     const TrialOutcome& o = outcomes[k];
     out << "case-" << k / n << "-trial-" << k % n << ".csv," << what.phase << "," << c.strategy << "," << what.variant
-        << "," << c.offset_mm << "," << c.angle_deg << ",\"" << c.params_text << "\"," << k % n << ","
+        << "," << c.offset_mm << "," << c.angle_deg << "," << quoted(c.params_text) << "," << k % n << ","
         << (o.success ? 1 : 0) << "," << o.time << "," << quoted(o.reason) << "," << (o.followed ? 1 : 0) << ","
         << (o.follow_success ? 1 : 0) << ",\"" << o.follow_reason << "\"\n";
   }

@@ -47,6 +47,10 @@ SharedArgs shared_args_from_environment();
 /// A DDS domain id in [0, 232] from text; throws UsageError naming `what` otherwise.
 int parse_domain_id(const std::string& text, const std::string& what);
 
+/// A finite number from text (a flag's value, or part of one); throws UsageError
+/// "WHAT: 'TEXT' is not a number" otherwise.
+double parse_number(const std::string& text, const std::string& what);
+
 /// A cursor over argv[1..]: the program's parser asks for the next argument, matches it
 /// against its flags, takes values, and leaves anything it does not know to unknown().
 class CommandLine {
