@@ -241,7 +241,7 @@ void write_trace_index(std::ostream& out, const TableContext& what, const std::v
     out << "case-" << k / n << "-trial-" << k % n << ".csv," << what.phase << "," << c.strategy << "," << what.variant
         << "," << c.offset_mm << "," << c.angle_deg << "," << quoted(c.params_text) << "," << k % n << ","
         << (o.success ? 1 : 0) << "," << o.time << "," << quoted(o.reason) << "," << (o.followed ? 1 : 0) << ","
-        << (o.follow_success ? 1 : 0) << ",\"" << o.follow_reason << "\"\n";
+        << (o.follow_success ? 1 : 0) << "," << quoted(o.follow_reason) << "\n";
   }
 }
 

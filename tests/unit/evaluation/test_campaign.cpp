@@ -143,6 +143,18 @@ TEST(Campaign, TheTableAsCsvAndAsText) {
             "case-0-trial-1.csv,1,guarded,clean,1.5,0,\"gain=0.002\",1,0,9,\"jammed 'here'\",0,0,\"\"\n");
 }
 
+TEST(Campaign, TheTraceIndexKeepsItsColumnsWhateverAReasonSays) {
+  const auto cases = expand_cases({"active-compliance"}, {}, {}, {0}, {0});
+  TrialOutcome o = outcome(true, 3, 10);
+  o.followed = true;
+  o.follow_reason = "learning failed: the run \"ended\" early, twice";
+  std::ostringstream index;
+  write_trace_index(index, {2, "clean"}, cases, {o}, 1);
+  EXPECT_EQ(index.str().substr(index.str().find('\n') + 1),
+            "case-0-trial-0.csv,2,active-compliance,clean,0,0,\"\",0,1,3,\"\",1,0,"
+            "\"learning failed: the run 'ended' early, twice\"\n");
+}
+
 TEST(Campaign, ATraceRowPerTickWithItsColumns) {
   Trace trace = {{0.001, 0.55, 0.0, 0.065, 0.0, 1, 2, -3, 0.1, 0.2, 0.3, 0.01, 0, -0.005, 0}};
   std::ostringstream out;
